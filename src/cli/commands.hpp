@@ -10,4 +10,8 @@ int run_simulate(int argc, char** argv);
 int run_import(int argc, char** argv);
 int run_probe(int argc, char** argv);
 int run_decode(int argc, char** argv);
+int run_train(int argc, char** argv);
+int run_replay(int argc, char** argv);
+int run_serve(int argc, char** argv);
+int run_report(int argc, char** argv);
 }  // namespace midhmi::cli

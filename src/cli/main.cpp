@@ -30,7 +30,10 @@ const std::vector<Command>& commands() {
       {"eval-baselines", "classical sEMG baselines on the Myo Armband Dataset", midhmi::cli::run_eval_baselines},
       {"eval-pose", "evaluate the pose pipelines on trials with reference positions", midhmi::cli::run_eval_pose},
       {"probe", "decode a raw byte capture (LP-BUS, MYO, armband stream) to CSV", midhmi::cli::run_probe},
-
+      {"train", "train ADF-Net, the MCF-Nets and the stationarity MLP on recordings", midhmi::cli::run_train},
+      {"replay", "stream a recording over TCP/UDP as the devices would", midhmi::cli::run_replay},
+      {"serve", "the online interface: device streams in, teleop commands out", midhmi::cli::run_serve},
+      {"report", "write an HTML report (plots) for a decode of a recording", midhmi::cli::run_report},
   };
   return list;
 }

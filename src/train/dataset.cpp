@@ -1,5 +1,7 @@
 #include "midhmi/train/dataset.hpp"
 
+#include <cmath>
+
 #include "midhmi/core/error.hpp"
 
 namespace midhmi::train {
@@ -12,7 +14,7 @@ std::vector<SessionData> align_split(const std::vector<const io::Recording*>& re
     SessionData d;
     d.source = next_source < sources.size() ? sources[next_source] : r->subject + "/" + r->session;
     ++next_source;
-    d.aligned = signal::align_session(*r, o.align, d.source);
+    d.aligned = std::make_shared<const signal::AlignedSession>(signal::align_session(*r, o.align, d.source));
     out.push_back(std::move(d));
   }
   return out;
@@ -22,7 +24,7 @@ std::vector<SessionData> align_split(const std::vector<const io::Recording*>& re
 
 Dataset build_dataset(const std::vector<const io::Recording*>& train, const std::vector<const io::Recording*>& validation,
                       const std::vector<const io::Recording*>& test, const std::vector<std::string>& sources,
-                      const DatasetOptions& o) {
+                      const DatasetOptions& o, double validation_tail) {
   if (train.empty()) throw InputError("no training recordings");
   Dataset d;
   std::size_t next = 0;
@@ -30,9 +32,9 @@ Dataset build_dataset(const std::vector<const io::Recording*>& train, const std:
   d.validation = align_split(validation, sources, next, o);
   d.test = align_split(test, sources, next, o);
   const SessionData& first = d.train.front();
-  d.channels = first.aligned.channels();
-  d.rate_hz = first.aligned.rate_hz;
-  d.classes = first.aligned.gesture_names;
+  d.channels = first.aligned->channels();
+  d.rate_hz = first.aligned->rate_hz;
+  d.classes = first.aligned->gesture_names;
   if (d.classes.empty()) throw InputError(first.source + ": no labels (stream 'labels') to train the gesture network on");
   d.samples = signal::window_samples(o.timing, d.rate_hz);
   signal::WindowOptions wo;
@@ -40,19 +42,45 @@ Dataset build_dataset(const std::vector<const io::Recording*>& train, const std:
   wo.exclude_straddling = o.exclude_straddling;
   for (auto* split : {&d.train, &d.validation, &d.test}) {
     for (auto& s : *split) {
-      if (s.aligned.channels() != d.channels)
-        throw InputError(s.source + ": " + std::to_string(s.aligned.channels()) + " sEMG channels, " + first.source + " has " +
+      if (s.aligned->channels() != d.channels)
+        throw InputError(s.source + ": " + std::to_string(s.aligned->channels()) + " sEMG channels, " + first.source + " has " +
                          std::to_string(d.channels));
-      if (std::abs(s.aligned.rate_hz - d.rate_hz) > 1e-6 * d.rate_hz)
-        throw InputError(s.source + ": sEMG at " + std::to_string(s.aligned.rate_hz) + " Hz, " + first.source + " at " +
+      if (std::abs(s.aligned->rate_hz - d.rate_hz) > 1e-6 * d.rate_hz)
+        throw InputError(s.source + ": sEMG at " + std::to_string(s.aligned->rate_hz) + " Hz, " + first.source + " at " +
                          std::to_string(d.rate_hz) + " Hz");
-      if (s.aligned.gesture_names != d.classes)
+      if (s.aligned->gesture_names != d.classes)
         throw InputError(s.source + ": its gesture names differ from those of " + first.source);
-      s.windows = signal::make_windows(s.aligned, wo);
+      s.windows = signal::make_windows(*s.aligned, wo);
+    }
+  }
+  if (d.validation.empty() && validation_tail > 0) {
+    if (!(validation_tail < 1)) throw ConfigError("the validation tail must be a fraction below 1");
+    for (auto& s : d.train) {
+      SessionData tail{s.source + " (tails)", s.aligned, {}};
+      std::vector<signal::Window> head;
+      // Runs of windows of one label, consecutive in time: each gives the
+      // last fraction of its windows to validation, and keeps for training
+      // only windows that end before the first of those begins.
+      std::size_t b = 0;
+      while (b < s.windows.size()) {
+        std::size_t e = b + 1;
+        while (e < s.windows.size() && s.windows[e].gesture == s.windows[b].gesture &&
+               s.windows[e].first - s.windows[e - 1].first <= std::size_t(d.samples.step))
+          ++e;
+        const std::size_t n_tail = std::size_t(std::lround(double(e - b) * validation_tail));
+        const std::size_t cut = e - n_tail;
+        for (std::size_t i = b; i < e; ++i) {
+          if (i >= cut) tail.windows.push_back(s.windows[i]);
+          else if (cut == e || s.windows[i].first + std::size_t(d.samples.length) <= s.windows[cut].first) head.push_back(s.windows[i]);
+        }
+        b = e;
+      }
+      s.windows = std::move(head);
+      d.validation.push_back(std::move(tail));
     }
   }
   std::vector<const signal::AlignedSession*> fit_on;
-  for (const auto& s : d.train) fit_on.push_back(&s.aligned);
+  for (const auto& s : d.train) fit_on.push_back(s.aligned.get());
   d.range = signal::fit_emg_range(fit_on);
   if (all_windows(d.train).empty()) throw InputError("the training recordings hold no complete labelled window");
   return d;
@@ -67,17 +95,17 @@ std::vector<WindowRef> all_windows(const std::vector<SessionData>& split) {
 
 void fill_batch(const std::vector<WindowRef>& windows, std::size_t begin, std::size_t end, const nn::train::BatchLayout& l,
                 nn::Mat<float>& emg, nn::Mat<float>& quat) {
-  const int c = windows[begin].session->aligned.channels();
+  const int c = windows[begin].session->aligned->channels();
   emg.setZero(c, l.cols());
   quat.setZero(4, l.cols());
   for (std::size_t i = begin; i < end; ++i) {
     const WindowRef& w = windows[i];
     const signal::Window& win = w.session->windows[w.window];
     const int n = int(i - begin);
-    emg.middleCols(l.first(n), l.t) = w.session->aligned.emg.block(Eigen::Index(win.first), 0, l.t, c).transpose();
+    emg.middleCols(l.first(n), l.t) = w.session->aligned->emg.block(Eigen::Index(win.first), 0, l.t, c).transpose();
     // Without a wrist stream (sEMG-only networks) the quaternion rows stay zero.
-    if (w.session->aligned.wrist.rows() > 0)
-      quat.middleCols(l.first(n), l.t) = w.session->aligned.wrist.block(Eigen::Index(win.first), 0, l.t, 4).transpose();
+    if (w.session->aligned->wrist.rows() > 0)
+      quat.middleCols(l.first(n), l.t) = w.session->aligned->wrist.block(Eigen::Index(win.first), 0, l.t, 4).transpose();
   }
 }
 

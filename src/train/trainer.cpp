@@ -93,6 +93,26 @@ void report(const Progress& progress, EpochReport r, double epoch_s, int epochs_
   progress(r);
 }
 
+// The running statistics that eval mode uses, recomputed with the current
+// weights as the plain average over training batches (PyTorch:
+// reset_running_stats() and momentum=None, as torch.optim.swa_utils.update_bn
+// does). The momentum-0.1 average lags behind weights that Adam moves quickly,
+// and left eval-mode accuracy far below training-mode accuracy on sEMG.
+// `run(b)` makes one training-mode forward of batch b; no weight changes.
+constexpr std::size_t kBatchNormWindows = 2048;  // windows per recomputation: enough for stable statistics
+
+template <class Net, class Run>
+void recompute_batchnorm(Net& net, std::size_t batches, Run&& run) {
+  net.for_each_batchnorm([](auto& bn) {
+    bn.reset_running_stats();
+    bn.set_cumulative(true);
+  });
+  net.set_training(true);
+  for (std::size_t b = 0; b < batches; ++b) run(b);
+  net.for_each_batchnorm([](auto& bn) { bn.set_cumulative(false); });
+  net.set_training(false);
+}
+
 int argmax(const Eigen::Ref<const nn::Mat<float>>& logits, Eigen::Index col) {
   Eigen::Index arg = 0;
   logits.col(col).maxCoeff(&arg);
@@ -183,6 +203,16 @@ NetworkReport train_adf(nn::train::AdfNetTrain<float>& net, const Dataset& d, co
       loss_sum += ce.loss * double(e - b);
       net.backward(ce.grad.cast<float>());
       opt.step();
+    }
+    {
+      // The epoch's shuffled order: a sample of the training windows.
+      const std::size_t nb = std::max<std::size_t>(1, std::min(train.size(), kBatchNormWindows) / batch);
+      recompute_batchnorm(net, nb, [&](std::size_t k) {
+        const std::size_t b = k * batch, e = std::min(train.size(), b + batch);
+        const BatchLayout l = net.layout(int(e - b), d.samples.length);
+        fill_batch(train, b, e, l, emg, quat);
+        net.forward(emg, quat, l);
+      });
     }
     const double val_ca = accuracy(val, predict_adf(net, val, d.samples));
     const bool improved = rep.best_epoch < 0 || val_ca > rep.best_val_metric;
@@ -330,6 +360,18 @@ NetworkReport train_mcf(nn::train::McfNetTrain<float>& net, const Dataset& d, in
       }
       net.backward(mse.grad.cast<float>());
       opt.step();
+    }
+    {
+      const std::size_t per_batch = std::max<std::size_t>(1, std::min(train.size(), batch));
+      const std::size_t windows_per_batch = per_batch * std::size_t(o.sequence);
+      const std::size_t nb = std::max<std::size_t>(1, std::min(train.size() * std::size_t(o.sequence), kBatchNormWindows) / windows_per_batch);
+      recompute_batchnorm(net, nb, [&](std::size_t k) {
+        const std::size_t b = (k * per_batch) % train.size(), e = std::min(train.size(), b + per_batch);
+        const auto windows = flatten(train, b, e);
+        const BatchLayout l = net.layout(int(windows.size()), d.samples.length);
+        fill_batch(windows, 0, windows.size(), l, emg, quat);
+        net.forward(emg, quat, l, int(e - b));
+      });
     }
     predict_mcf(net, val, d.samples, est, tgt);
     const double val_r2 = r2_of(tgt, est);

@@ -69,5 +69,32 @@ TEST(BatchNormStatistics, MomentumFromTheDefaultStart) {
   EXPECT_EQ(bn.num_batches_tracked().value, 10);
 }
 
+TEST(BatchNormStatistics, CumulativeModeAveragesTheBatchesSinceAReset) {
+  // PyTorch's momentum=None after reset_running_stats(): batch means 2 and
+  // 5 give a running mean of 3.5, and the variance the mean of the unbiased
+  // batch variances 2/3 and 8/3.
+  const BatchLayout l = BatchLayout::make(1, 4, 1);
+  Mat<double> a = Mat<double>::Zero(1, l.cols()), b = Mat<double>::Zero(1, l.cols());
+  window(a, l, 0) << 1, 2, 2, 3;  // mean 2, unbiased var 2/3
+  window(b, l, 0) << 3, 5, 5, 7;  // mean 5, unbiased var 8/3
+  BatchNorm1d<double> bn(1);
+  bn.forward(a, l, serial_pool());  // momentum 0.1 before the reset
+  bn.reset_running_stats();
+  EXPECT_EQ(bn.running_mean().value[0], 0.0);
+  EXPECT_EQ(bn.running_var().value[0], 1.0);
+  EXPECT_EQ(bn.num_batches_tracked().value, 0);
+  bn.set_cumulative(true);
+  bn.forward(a, l, serial_pool());
+  EXPECT_NEAR(bn.running_mean().value[0], 2.0, 1e-15);  // the first batch replaces the reset values
+  EXPECT_NEAR(bn.running_var().value[0], 2.0 / 3.0, 1e-15);
+  bn.forward(b, l, serial_pool());
+  EXPECT_NEAR(bn.running_mean().value[0], 3.5, 1e-15);
+  EXPECT_NEAR(bn.running_var().value[0], (2.0 / 3.0 + 8.0 / 3.0) / 2, 1e-15);
+  EXPECT_EQ(bn.num_batches_tracked().value, 2);
+  bn.set_cumulative(false);  // back to momentum 0.1
+  bn.forward(b, l, serial_pool());
+  EXPECT_NEAR(bn.running_mean().value[0], 0.9 * 3.5 + 0.1 * 5.0, 1e-15);
+}
+
 }  // namespace
 }  // namespace midhmi::nn::train

@@ -2,6 +2,7 @@
 // Detectors and position estimators by name, as the CLI and the Decoder
 // select them: detectors shoe | ared | mav | labels, estimators
 // soft-zupt | naive | ekf.
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -21,6 +22,10 @@ struct DetectorConfig {
   ShoeDetector::Params shoe;
   AredDetector::Params ared;
   MavDetector::Params mav;
+  /// For any other name: a detector made elsewhere, e.g. the stationarity
+  /// MLP of a model file ("mlp"; the CLI loads it), so that this module
+  /// needs no model code. Called once per estimator.
+  std::function<std::unique_ptr<StationarityDetector>()> make;
 };
 
 struct EstimatorConfig {
@@ -34,6 +39,7 @@ inline std::unique_ptr<StationarityDetector> make_detector(const DetectorConfig&
   if (c.name == "ared") return std::make_unique<AredDetector>(c.ared, rate_hz);
   if (c.name == "mav") return std::make_unique<MavDetector>(c.mav, rate_hz);
   if (c.name == "labels" || c.name == "column") return std::make_unique<LabelDetector>();
+  if (c.make) return c.make();
   throw ConfigError("unknown stationarity detector '" + c.name + "' (expected shoe, ared, mav or labels)");
 }
 

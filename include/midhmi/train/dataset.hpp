@@ -2,6 +2,7 @@
 // Training data: recordings aligned to the sEMG clock by the same code the
 // Decoder uses (signal::align_session), cut into windows, with the
 // normalisation range fitted on the training split only.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,7 @@ struct DatasetOptions {
 
 struct SessionData {
   std::string source;
-  signal::AlignedSession aligned;
+  std::shared_ptr<const signal::AlignedSession> aligned;  ///< shared by a session's training and tail windows
   std::vector<signal::Window> windows;
 };
 
@@ -35,10 +36,17 @@ struct Dataset {
 };
 
 /// InputError naming the recording when the recordings disagree (channels,
-/// rate, label names) or a split is empty of windows.
+/// rate, label names) or the training split holds no window. `sources`
+/// names the recordings in order (train, then validation, then test).
+///
+/// With no validation recordings and `validation_tail` > 0, the tail of
+/// every labelled segment of every training session (that fraction of its
+/// windows, the last ones) is held out for model selection: every gesture
+/// is in the validation split, and the training windows of a segment end
+/// before its tail begins, so no sample is in both.
 Dataset build_dataset(const std::vector<const io::Recording*>& train, const std::vector<const io::Recording*>& validation,
                       const std::vector<const io::Recording*>& test, const std::vector<std::string>& sources,
-                      const DatasetOptions& options);
+                      const DatasetOptions& options, double validation_tail = 0.0);
 
 /// One window of one session.
 struct WindowRef {

@@ -78,6 +78,12 @@ class AdfNetTrain {
       if (*fe) (*fe)->set_training(on);
     drop_.set_training(on);
   }
+  /// Every BatchNorm1d, in state_dict order.
+  template <class F>
+  void for_each_batchnorm(F&& f) {
+    for (auto* fe : {&fe_data_, &fe_emg_, &fe_quat_})
+      if (*fe) (*fe)->for_each_batchnorm(f);
+  }
   bool training() const noexcept { return training_; }
   /// The pool forward() and backward() use (the caller keeps it alive); serial by default.
   void set_thread_pool(ThreadPool& pool) noexcept { pool_ = &pool; }

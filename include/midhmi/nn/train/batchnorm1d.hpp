@@ -11,6 +11,8 @@
 // and the backward pass carries the coupling through the batch statistics:
 //   dx = weight / (M sqrt(var + eps)) (M dy - sum dy - xhat sum(dy xhat)).
 // Eval mode uses the running statistics: dx = weight dy / sqrt(running_var + eps).
+// With set_cumulative(true) the running statistics are a plain average of
+// the batch statistics instead (PyTorch's momentum=None).
 //
 // The statistics are two-pass sums over the windows only (the zero padding
 // would bias them), one partial sum per group of windows, summed in order.
@@ -55,6 +57,19 @@ class BatchNorm1d {
   void set_training(bool on) noexcept { training_ = on; }
   bool training() const noexcept { return training_; }
 
+  /// PyTorch's reset_running_stats(): mean 0, variance 1, count 0.
+  void reset_running_stats() noexcept {
+    running_mean_.value.setZero();
+    running_var_.value.setOnes();
+    count_.value = 0;
+  }
+  /// PyTorch's momentum=None: while on, each training forward folds its
+  /// batch statistics into a plain average, running = running + (batch -
+  /// running) / num_batches_tracked. After reset_running_stats() this gives
+  /// the statistics of the current weights over the batches seen (what
+  /// torch.optim.swa_utils.update_bn computes).
+  void set_cumulative(bool on) noexcept { cumulative_ = on; }
+
   Param<T>& weight() noexcept { return weight_; }
   Param<T>& bias() noexcept { return bias_; }
   Param<T>& running_mean() noexcept { return running_mean_; }
@@ -75,7 +90,8 @@ class BatchNorm1d {
                   [&](int w) { return (window(x, l, w).colwise() - mean_).array().square().matrix().rowwise().sum(); });
       var_ /= T(m);
       inv_std_ = (var_.array() + T(kEps)).rsqrt().matrix();
-      const T mo = T(kMomentum), unbias = T(double(m) / double(m - 1));
+      const T mo = cumulative_ ? T(1.0 / double(count_.value + 1)) : T(kMomentum);
+      const T unbias = T(double(m) / double(m - 1));
       running_mean_.value = (T(1) - mo) * running_mean_.value + mo * mean_;
       running_var_.value = (T(1) - mo) * running_var_.value + mo * unbias * var_;
       ++count_.value;
@@ -157,7 +173,7 @@ class BatchNorm1d {
   int c_;
   Param<T> weight_, bias_, running_mean_, running_var_;
   Counter count_;
-  bool training_ = true, was_training_ = true;
+  bool training_ = true, was_training_ = true, cumulative_ = false;
   BatchLayout l_;
   Vec<T> mean_, var_, inv_std_, dbias_, dweight_, scale_;
   Buffer<T> xhat_, y_, dx_;

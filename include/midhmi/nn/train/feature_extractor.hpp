@@ -30,6 +30,10 @@ class FeatureExtractor {
   void set_training(bool on) noexcept {
     for (auto& b : blocks_) b.set_training(on);
   }
+  template <class F>
+  void for_each_batchnorm(F&& f) {
+    for (auto& b : blocks_) b.for_each_batchnorm(f);
+  }
 
   In<T> forward(In<T> x, const BatchLayout& l, ThreadPool& pool) {
     // A Ref cannot be re-pointed, so the running output is re-made in an optional.

@@ -75,6 +75,12 @@ class McfNetTrain {
     fe_emg_.set_training(on);
     if (fe_quat_) fe_quat_->set_training(on);
   }
+  /// Every BatchNorm1d, in state_dict order.
+  template <class F>
+  void for_each_batchnorm(F&& f) {
+    fe_emg_.for_each_batchnorm(f);
+    if (fe_quat_) fe_quat_->for_each_batchnorm(f);
+  }
   bool training() const noexcept { return training_; }
   void set_thread_pool(ThreadPool& pool) noexcept { pool_ = &pool; }
   void set_emg_range(VecIn<T> lo, VecIn<T> hi) { norm_.set_range(lo, hi); }

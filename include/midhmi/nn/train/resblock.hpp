@@ -38,6 +38,11 @@ class ResBlock {
     bn1_.set_training(on);
     bn2_.set_training(on);
   }
+  template <class F>
+  void for_each_batchnorm(F&& f) {
+    f(bn1_);
+    f(bn2_);
+  }
 
   /// x: C x cols in layout l (kept for backward); returns y likewise.
   In<T> forward(In<T> x, const BatchLayout& l, ThreadPool& pool) {

@@ -1,0 +1,102 @@
+#pragma once
+// A whole model file from recordings (docs/training.md): ADF-Net, one
+// MCF-Net per grasp gesture, and the stationarity MLP, with the
+// preprocessing, window, normalisation and class names the Decoder needs,
+// and test metrics. `midhmi train` is this function and a command line.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "midhmi/io/imu_csv.hpp"
+#include "midhmi/io/recording.hpp"
+#include "midhmi/models/model_file.hpp"
+#include "midhmi/models/network_config.hpp"
+#include "midhmi/train/trainer.hpp"
+
+namespace midhmi::train {
+
+struct TrainConfig {
+  // The networks (the contract's config keys; defaults are the paper's).
+  models::AdfFusion fusion = models::AdfFusion::dual;
+  bool attention = true;
+  std::optional<models::McfFusion> force_fusion;  ///< default: dual, or emg_only with fusion emg_only
+  int kernel = 5, fe_blocks = 2, reduction = 4, hidden = 128, temporal_kernel = 7, lstm_hidden = 64;
+
+  // The data.
+  signal::WindowTiming timing;                         ///< 75 ms windows every 37.5 ms
+  std::optional<nlohmann::json> preprocessing;         ///< nullopt: the paper's band-pass + notch at >= 1 kHz, none below
+  double mains_hz = 50.0;                              ///< the notch of the default preprocessing (0: none)
+  WristForm wrist = WristForm::relative;
+  Quatd q_offset;                                      ///< calibration written to the file (midhmi calibrate)
+  double validation_tail = 0.2;                        ///< without validation recordings: this tail of every labelled segment
+
+  // What to train, and how.
+  bool train_force = true;                             ///< MCF-Nets, when the recordings have force
+  bool train_stationarity = true;                      ///< the MLP, when they have motion capture or hand_stationary truth
+  AdfTrainOptions adf;
+  McfTrainOptions mcf;
+  MlpTrainOptions mlp;
+  std::uint64_t seed = 1;
+  int threads = 1;
+
+  models::McfFusion mcf_fusion() const {
+    return force_fusion ? *force_fusion : fusion == models::AdfFusion::emg_only ? models::McfFusion::emg_only : models::McfFusion::dual;
+  }
+};
+
+/// Recordings with the names they are reported under (their files).
+struct RecordingSet {
+  std::vector<io::Recording> recordings;
+  std::vector<std::string> sources;
+};
+
+struct TrainData {
+  RecordingSet train, validation, test;
+};
+
+/// What training made: the networks in training form, the file's metadata
+/// and the metrics of the test split (the validation split without one).
+struct TrainedModel {
+  std::unique_ptr<nn::train::AdfNetTrain<float>> adf;
+  std::map<std::string, std::unique_ptr<nn::train::McfNetTrain<float>>> mcf;  ///< by gesture name
+  std::unique_ptr<nn::train::StationarityMlpTrain<float>> zupt;
+  models::ModelMetadata metadata;
+  nlohmann::json metrics;
+  std::vector<std::string> notices;  ///< what was skipped and why
+
+  /// The model file's bytes (safetensors, the contract's names).
+  std::vector<std::uint8_t> bytes();
+  void write(const std::filesystem::path& path);
+};
+
+/// Notices (a network skipped, the split used) as they happen.
+using Notice = std::function<void(const std::string&)>;
+
+/// Trains every network the data allows. InputError for data that cannot
+/// train (a stream missing, no windows of a gesture, channel counts that
+/// differ), naming the recording.
+TrainedModel train_model(const TrainData& data, const TrainConfig& config, const Progress& progress = {},
+                         const Notice& notice = {});
+
+/// The stationarity MLP alone, from IMU CSV trials with a stationarity
+/// column (the PyShoe VICON trials' zv_vicon): a model file with only the
+/// `zupt` network, for `midhmi pose --detector mlp`.
+TrainedModel train_stationarity_model(const std::vector<io::ImuCsv>& train, const std::vector<io::ImuCsv>& validation,
+                                      const TrainConfig& config, const Progress& progress = {});
+
+/// Recordings split 3:1:1 by session within each subject, as the paper
+/// (sessions in natural order: "session2" before "session10"): indices
+/// into the lists. InputError naming the
+/// subject when it has fewer than three sessions.
+struct SplitIndices {
+  std::vector<std::size_t> train, validation, test;
+};
+SplitIndices split_by_subject(const std::vector<std::string>& subjects, const std::vector<std::string>& sessions);
+
+}  // namespace midhmi::train

@@ -1,0 +1,347 @@
+#include "midhmi/train/train_model.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "midhmi/core/error.hpp"
+#include "midhmi/core/version.hpp"
+#include "midhmi/nn/train/export.hpp"
+#include "midhmi/nn/train/rng.hpp"
+#include "midhmi/signal/dataset_split.hpp"
+#include "midhmi/signal/metrics.hpp"
+#include "midhmi/signal/preprocessing.hpp"
+
+namespace midhmi::train {
+namespace {
+
+using nlohmann::json;
+
+std::vector<const io::Recording*> pointers(const RecordingSet& s) {
+  std::vector<const io::Recording*> out;
+  for (const auto& r : s.recordings) out.push_back(&r);
+  return out;
+}
+
+std::string name_of(const RecordingSet& s, std::size_t i) {
+  return i < s.sources.size() ? s.sources[i] : s.recordings[i].subject + "/" + s.recordings[i].session;
+}
+
+// The rest class gets no force network: it is named so in the protocol.
+bool is_rest(const std::string& name) {
+  std::string n;
+  for (const char c : name) n += char(std::tolower(static_cast<unsigned char>(c)));
+  return n == "re" || n == "rest" || n == "neutral";
+}
+
+signal::Preprocessing resolve_preprocessing(const TrainConfig& c, double rate_hz) {
+  if (c.preprocessing) return signal::Preprocessing::from_json(*c.preprocessing);
+  // The paper's 20-450 Hz band needs a rate above 900 Hz; a MYO at 200 Hz
+  // gets its sEMG as the device filtered it.
+  if (rate_hz >= 1000.0) return signal::Preprocessing::standard(rate_hz, c.mains_hz);
+  return {};
+}
+
+StationaritySamples concat(const std::vector<StationaritySamples>& parts) {
+  StationaritySamples out;
+  Eigen::Index n = 0;
+  for (const auto& p : parts) n += p.x.cols();
+  out.x.resize(36, n);
+  Eigen::Index at = 0;
+  for (const auto& p : parts) {
+    out.x.middleCols(at, p.x.cols()) = p.x;
+    at += p.x.cols();
+    out.y.insert(out.y.end(), p.y.begin(), p.y.end());
+    if (out.label_source.empty()) out.label_source = p.label_source;
+  }
+  return out;
+}
+
+// The last `fraction` of a trial's samples (in time) apart from the rest.
+std::pair<StationaritySamples, StationaritySamples> split_tail(const StationaritySamples& s, double fraction) {
+  const Eigen::Index n = s.x.cols(), cut = Eigen::Index(std::lround(double(n) * (1 - fraction)));
+  StationaritySamples head, tail;
+  head.label_source = tail.label_source = s.label_source;
+  head.x = s.x.leftCols(cut);
+  tail.x = s.x.rightCols(n - cut);
+  head.y.assign(s.y.begin(), s.y.begin() + cut);
+  tail.y.assign(s.y.begin() + cut, s.y.end());
+  return {head, tail};
+}
+
+json network_json(const NetworkReport& r, const std::string& metric) {
+  return {{"best_epoch", r.best_epoch + 1}, {"validation_" + metric, r.best_val_metric}, {"train_items", r.train_items},
+          {"validation_items", r.val_items}, {"seconds", r.seconds}};
+}
+
+json gesture_metrics(nn::train::AdfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split) {
+  const auto windows = all_windows(split);
+  const auto predicted = predict_adf(net, windows, d.samples);
+  std::vector<int> truth;
+  for (const auto& w : windows) truth.push_back(w.session->windows[w.window].gesture);
+  const Eigen::MatrixXi cm = signal::confusion_matrix(truth, predicted, int(d.classes.size()));
+  json confusion = json::array();
+  for (Eigen::Index i = 0; i < cm.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < cm.cols(); ++j) row.push_back(cm(i, j));
+    confusion.push_back(row);
+  }
+  const Eigen::VectorXd rec = signal::recall(cm);
+  json per_class = json::object();
+  for (std::size_t c = 0; c < d.classes.size(); ++c) per_class[d.classes[c]] = rec[Eigen::Index(c)];
+  return {{"CA", signal::classification_accuracy(truth, predicted)},
+          {"windows", windows.size()},
+          {"classes", d.classes},
+          {"confusion_matrix", confusion},
+          {"confusion_matrix_rows", "true class; columns: predicted class"},
+          {"recall", per_class},
+          {"macro_F1", signal::macro_f1(cm)}};
+}
+
+json force_metrics(nn::train::McfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split, int gesture,
+                   int sequence) {
+  const auto seqs = gesture_sequences(split, gesture, sequence);
+  std::vector<double> est, tgt;
+  predict_mcf(net, seqs, d.samples, est, tgt);
+  if (tgt.size() < 2) return {{"windows", tgt.size()}};
+  const Eigen::Map<const Eigen::VectorXd> y(tgt.data(), Eigen::Index(tgt.size())), p(est.data(), Eigen::Index(est.size()));
+  return {{"R2", signal::r2(y, p)}, {"RMSE_N", signal::rmse(y, p)}, {"windows", tgt.size()}};
+}
+
+// "session2" before "session10": digit runs compare as numbers.
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+      const std::string x = a.substr(i, ie - i), y = b.substr(j, je - j);
+      const std::string xs = x.substr(std::min(x.find_first_not_of('0'), x.size())), ys = y.substr(std::min(y.find_first_not_of('0'), y.size()));
+      if (xs.size() != ys.size()) return xs.size() < ys.size();
+      if (xs != ys) return xs < ys;
+      i = ie;
+      j = je;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+}  // namespace
+
+SplitIndices split_by_subject(const std::vector<std::string>& subjects, const std::vector<std::string>& sessions) {
+  std::map<std::string, std::vector<std::size_t>> by_subject;
+  for (std::size_t i = 0; i < subjects.size(); ++i) by_subject[subjects[i]].push_back(i);
+  SplitIndices out;
+  for (auto& [subject, idx] : by_subject) {
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return natural_less(sessions[a], sessions[b]); });
+    if (idx.size() < 3)
+      throw InputError("subject '" + subject + "' has " + std::to_string(idx.size()) +
+                       " session(s): splitting 3:1:1 by session needs at least 3 (or give --train/--val/--test)");
+    std::vector<std::string> names;
+    for (const std::size_t i : idx) names.push_back(sessions[i]);
+    const signal::SessionSplit s = signal::split_sessions(names);
+    for (const std::size_t k : s.train) out.train.push_back(idx[k]);
+    for (const std::size_t k : s.validation) out.validation.push_back(idx[k]);
+    for (const std::size_t k : s.test) out.test.push_back(idx[k]);
+  }
+  return out;
+}
+
+TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Progress& progress, const Notice& notice) {
+  if (data.train.recordings.empty()) throw InputError("no training recordings");
+  TrainedModel out;
+  auto note = [&](const std::string& s) {
+    out.notices.push_back(s);
+    if (notice) notice(s);
+  };
+  const io::Recording& first = data.train.recordings.front();
+  if (!first.emg) throw InputError(name_of(data.train, 0) + ": no sEMG stream ('emg') to train on");
+  const double rate = first.emg->rate_hz;
+  const signal::Preprocessing pre = resolve_preprocessing(c, rate);
+
+  // Force networks need a force stream in every recording.
+  bool with_force = c.train_force;
+  for (const RecordingSet* set : {&data.train, &data.validation, &data.test})
+    for (std::size_t i = 0; with_force && i < set->recordings.size(); ++i)
+      if (!set->recordings[i].force) {
+        note("no force networks: " + name_of(*set, i) + " has no force stream");
+        with_force = false;
+      }
+
+  DatasetOptions dopt;
+  dopt.align.preprocessing = pre;
+  dopt.align.wrist = c.wrist;
+  dopt.align.q_offset = c.q_offset;
+  dopt.align.need_force = with_force;
+  dopt.align.need_wrist = c.fusion != models::AdfFusion::emg_only || (with_force && c.mcf_fusion() == models::McfFusion::dual);
+  dopt.timing = c.timing;
+  std::vector<std::string> sources;
+  for (const RecordingSet* set : {&data.train, &data.validation, &data.test})
+    for (std::size_t i = 0; i < set->recordings.size(); ++i) sources.push_back(name_of(*set, i));
+  const Dataset d = build_dataset(pointers(data.train), pointers(data.validation), pointers(data.test), sources, dopt,
+                                  data.validation.recordings.empty() ? c.validation_tail : 0.0);
+  const bool tail_validation = data.validation.recordings.empty() && c.validation_tail > 0;
+  if (tail_validation)
+    note("validation: the last " + std::to_string(int(std::lround(100 * c.validation_tail))) +
+         " % of every labelled segment of the training sessions");
+  const std::vector<SessionData>& scored = d.test.empty() ? d.validation : d.test;
+  const std::string scored_name = d.test.empty() ? (tail_validation ? "validation (tails)" : "validation") : "test";
+  if (d.test.empty()) note("no test recordings: the metrics are on the validation split");
+
+  nn::train::ThreadPool pool(std::max(1, c.threads));
+  nn::train::Rng seeds(c.seed);
+  json provenance = {{"midhmi", library_version()},
+                     {"seed", c.seed},
+                     {"threads", c.threads},
+                     {"splits", {{"train", data.train.sources}, {"validation", data.validation.sources}, {"test", data.test.sources}}},
+                     {"validation", tail_validation ? "tails of the training segments" : "recordings"},
+                     {"window_s", {c.timing.length_s, c.timing.step_s}},
+                     {"networks", json::object()}};
+  out.metrics = {{"split", scored_name}};
+
+  // ADF-Net.
+  models::AdfConfig adf_cfg;
+  adf_cfg.emg_channels = d.channels;
+  adf_cfg.classes = d.classes;
+  adf_cfg.kernel = c.kernel;
+  adf_cfg.fe_blocks = c.fe_blocks;
+  adf_cfg.attention = c.attention;
+  adf_cfg.reduction = c.reduction;
+  adf_cfg.hidden = c.hidden;
+  adf_cfg.fusion = c.fusion;
+  adf_cfg.validate();
+  out.adf = std::make_unique<nn::train::AdfNetTrain<float>>(adf_cfg, seeds.next(), c.adf.dropout);
+  const NetworkReport adf_rep = train_adf(*out.adf, d, c.adf, pool, seeds.next(), progress);
+  provenance["networks"]["adf"] = network_json(adf_rep, "CA");
+  out.metadata.networks["adf"] = adf_cfg.to_json();
+  if (!scored.empty()) out.metrics["gesture"] = gesture_metrics(*out.adf, d, scored);
+
+  // One MCF-Net per grasp gesture.
+  if (with_force) {
+    out.metrics["force"] = json::object();
+    for (std::size_t g = 0; g < d.classes.size(); ++g) {
+      const std::string& name = d.classes[g];
+      const std::uint64_t net_seed = seeds.next(), train_seed = seeds.next();  // drawn for every class: stable seeds
+      if (is_rest(name)) continue;
+      models::McfConfig cfg;
+      cfg.gesture = name;
+      cfg.emg_channels = d.channels;
+      cfg.kernel = c.kernel;
+      cfg.fe_blocks = c.fe_blocks;
+      cfg.attention = c.attention;
+      cfg.temporal_kernel = c.temporal_kernel;
+      cfg.lstm_hidden = c.lstm_hidden;
+      cfg.fusion = c.mcf_fusion();
+      cfg.validate("mcf." + name);
+      auto net = std::make_unique<nn::train::McfNetTrain<float>>(cfg, net_seed);
+      const NetworkReport rep = train_mcf(*net, d, int(g), c.mcf, pool, train_seed, progress);
+      provenance["networks"]["mcf." + name] = network_json(rep, "R2");
+      out.metadata.networks["mcf." + name] = cfg.to_json();
+      if (!scored.empty()) out.metrics["force"][name] = force_metrics(*net, d, scored, int(g), c.mcf.sequence);
+      out.mcf.emplace(name, std::move(net));
+    }
+  }
+
+  // The stationarity MLP.
+  const std::uint64_t zupt_seed = seeds.next(), zupt_train_seed = seeds.next();
+  if (c.train_stationarity) {
+    std::vector<StationaritySamples> train_parts, val_parts, test_parts;
+    std::string missing;
+    for (std::size_t i = 0; i < data.train.recordings.size(); ++i) {
+      auto s = stationarity_samples(data.train.recordings[i], c.mlp);
+      if (!s) {
+        missing = name_of(data.train, i);
+        break;
+      }
+      if (data.validation.recordings.empty()) {
+        auto [head, tail] = split_tail(*s, c.validation_tail > 0 ? c.validation_tail : 0.2);
+        train_parts.push_back(std::move(head));
+        val_parts.push_back(std::move(tail));
+      } else {
+        train_parts.push_back(std::move(*s));
+      }
+    }
+    for (const auto& r : data.validation.recordings)
+      if (auto s = stationarity_samples(r, c.mlp)) val_parts.push_back(std::move(*s));
+    for (const auto& r : data.test.recordings)
+      if (auto s = stationarity_samples(r, c.mlp)) test_parts.push_back(std::move(*s));
+    if (!missing.empty()) {
+      note("no stationarity MLP: " + missing + " has neither a hand IMU with motion capture nor hand_stationary ground truth");
+    } else {
+      const StationaritySamples train = concat(train_parts), val = concat(val_parts);
+      out.zupt = std::make_unique<nn::train::StationarityMlpTrain<float>>(zupt_seed);
+      const NetworkReport rep = train_mlp(*out.zupt, train, val.y.empty() ? nullptr : &val, c.mlp, pool, zupt_train_seed, progress);
+      provenance["networks"]["zupt"] = network_json(rep, "CA");
+      provenance["networks"]["zupt"]["labels"] = train.label_source;
+      out.metadata.networks["zupt"] = {{"type", "stationarity_mlp"}};
+      const StationaritySamples test = concat(test_parts.empty() ? val_parts : test_parts);
+      if (!test.y.empty()) out.metrics["stationarity"] = {{"accuracy", mlp_accuracy(*out.zupt, test)}, {"samples", test.y.size()}};
+    }
+  }
+
+  out.metadata.preprocessing = pre.empty() ? json::object() : pre.to_json();
+  const signal::WindowSamples ws = d.samples;
+  out.metadata.window = {d.rate_hz, ws.length, ws.step};
+  out.metadata.q_offset = c.q_offset;
+  out.metadata.wrist = c.wrist;
+  out.metadata.extra["training"] = provenance;
+  out.metrics["training"] = provenance["networks"];
+  return out;
+}
+
+TrainedModel train_stationarity_model(const std::vector<io::ImuCsv>& train, const std::vector<io::ImuCsv>& validation,
+                                      const TrainConfig& c, const Progress& progress) {
+  if (train.empty()) throw InputError("no training trials");
+  std::vector<StationaritySamples> train_parts, val_parts;
+  for (const auto& t : train) {
+    auto s = stationarity_samples(t);
+    if (validation.empty()) {
+      auto [head, tail] = split_tail(s, c.validation_tail > 0 ? c.validation_tail : 0.2);
+      train_parts.push_back(std::move(head));
+      val_parts.push_back(std::move(tail));
+    } else {
+      train_parts.push_back(std::move(s));
+    }
+  }
+  for (const auto& t : validation) val_parts.push_back(stationarity_samples(t));
+  const StationaritySamples tr = concat(train_parts), val = concat(val_parts);
+  nn::train::ThreadPool pool(std::max(1, c.threads));
+  nn::train::Rng seeds(c.seed);
+  TrainedModel out;
+  out.zupt = std::make_unique<nn::train::StationarityMlpTrain<float>>(seeds.next());
+  const NetworkReport rep = train_mlp(*out.zupt, tr, &val, c.mlp, pool, seeds.next(), progress);
+  json sources = json::array();
+  for (const auto& t : train) sources.push_back(t.source);
+  json net = network_json(rep, "CA");
+  net["labels"] = tr.label_source;
+  out.metadata.networks["zupt"] = {{"type", "stationarity_mlp"}};
+  out.metadata.extra["training"] = {{"midhmi", library_version()}, {"seed", c.seed}, {"threads", c.threads},
+                                    {"splits", {{"train", sources}}}, {"networks", {{"zupt", net}}}};
+  out.metrics = {{"split", "validation"}, {"stationarity", {{"accuracy", rep.best_val_metric}, {"samples", val.y.size()}}},
+                 {"training", {{"zupt", net}}}};
+  return out;
+}
+
+namespace {
+
+io::SafetensorsWriter writer_of(TrainedModel& m) {
+  io::SafetensorsWriter w;
+  if (m.adf) nn::train::add_tensors(w, m.adf->state_dict());
+  for (auto& [gesture, net] : m.mcf) nn::train::add_tensors(w, net->state_dict("mcf." + gesture));
+  if (m.zupt) nn::train::add_tensors(w, m.zupt->state_dict());
+  w.set_metadata("midhmi", m.metadata.to_json_string());
+  return w;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> TrainedModel::bytes() { return writer_of(*this).bytes(); }
+
+void TrainedModel::write(const std::filesystem::path& path) { writer_of(*this).write(path); }
+
+}  // namespace midhmi::train
