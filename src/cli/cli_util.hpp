@@ -7,7 +7,18 @@
 
 #include "midhmi/geometry/quaternion.hpp"
 
+namespace midhmi {
+struct DecoderOptions;
+}
+
 namespace midhmi::cli {
+
+class Args;
+
+/// The Decoder's runtime options on a command line (decode.cpp), shared by
+/// the commands that run a Decoder (decode, serve).
+void add_decoder_options(Args& args);
+DecoderOptions decoder_options(const Args& args);
 
 /// A number as the shortest text that reads back to it (for --help defaults).
 std::string number(double v);

@@ -179,6 +179,9 @@ int run_serve(int argc, char** argv) {
       .option("lpbus-config", "HEX", "the IMUs' LP-BUS configuration register until they send one (gyro, acc, quaternion, float32, 400 Hz)",
               "0x00041806")
       .option("reorder-window", "N", "armband frames held back to undo reordering (0: 8 for udp, 1 otherwise)", "0")
+      .option("merge-wait", "SECONDS",
+              "how long a sample may wait for a silent stream that could still send an older one (default: --watchdog; 0: arrival order, "
+              "lowest latency, no longer identical to decode)")
       .option("duration", "SECONDS", "stop after this long (0: no limit)", "0")
       .option("max-windows", "N", "stop after this many window commands (0: no limit)", "0")
       .option("idle-exit", "SECONDS", "stop when every stream has been silent this long (for UDP, which has no end; 0: never)", "0")
@@ -234,10 +237,12 @@ int run_serve(int argc, char** argv) {
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  Server server(d, *sink, in, inbox, options.watchdog_s, device_clock);
+  const double merge_wait = args.get_optional("merge-wait") ? args.get_double("merge-wait") : options.watchdog_s;
+  if (!(merge_wait >= 0)) throw UsageError("--merge-wait must not be negative");
+  Server server(d, *sink, in, inbox, merge_wait, device_clock);
   for (auto& i : in) i.reader->start();
   const bool quiet = args.has("quiet");
-  double next_status = 1.0;
+  double next_status = 1.0, last_status = 0.0;
   long windows_at_status = 0, invalid_at_status = 0;
   std::vector<std::string> messages;
   for (;;) {
@@ -271,8 +276,9 @@ int run_serve(int argc, char** argv) {
     }
     if (!quiet && now >= next_status) {
       std::cerr << "midhmi serve:";
+      const double period = std::max(1e-3, now - last_status);
       for (auto& i : in) {
-        std::cerr << " " << role_name(i.reader->role()) << " " << i.window_samples << "/s";
+        std::cerr << " " << role_name(i.reader->role()) << " " << std::lround(double(i.window_samples) / period) << "/s";
         i.window_samples = 0;
       }
       std::cerr << " | lost";
@@ -280,13 +286,14 @@ int run_serve(int argc, char** argv) {
       std::cerr << " bad";
       for (const auto& i : in) std::cerr << " " << i.counters.frames_bad;
       const auto& st = d.stats();
-      std::cerr << " | windows " << server.windows() - windows_at_status << "/s, invalid " << st.invalid_windows - invalid_at_status
+      std::cerr << " | windows " << std::lround(double(server.windows() - windows_at_status) / period) << "/s, invalid " << st.invalid_windows - invalid_at_status
                 << " | latency p50 " << ms(percentile(server.period_latencies(), 0.5)) << " ms, p99 "
                 << ms(percentile(server.period_latencies(), 0.99)) << " ms\n";
       server.period_latencies().clear();
       windows_at_status = server.windows();
       invalid_at_status = st.invalid_windows;
       next_status = std::floor(now) + 1.0;
+      last_status = now;
     }
     if (g_stop || all_ended || (duration > 0 && now >= duration) || (max_windows > 0 && server.windows() >= max_windows) ||
         (idle_exit > 0 && all_idle))

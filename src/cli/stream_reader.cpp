@@ -1,0 +1,236 @@
+#include "stream_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "midhmi/decoder/clock_map.hpp"
+#include "midhmi/drivers/armband_decoder.hpp"
+#include "midhmi/drivers/lpbus.hpp"
+#include "midhmi/transport/endpoint.hpp"
+
+namespace midhmi::cli {
+
+namespace arm = drivers::armband;
+namespace lp = drivers::lpbus;
+
+const char* role_name(StreamRole r) noexcept {
+  switch (r) {
+    case StreamRole::emg: return "emg";
+    case StreamRole::hand: return "hand";
+    case StreamRole::forearm: return "forearm";
+  }
+  return "?";
+}
+
+// The parsers of one connection: a reconnected sender starts afresh (its
+// sequence numbers and timestamps restart), so each link gets new ones.
+struct StreamReader::Parsers {
+  arm::Decoder armband;
+  lp::Parser lpbus;
+  decoder::ClockMap clock;
+  std::vector<float> emg;
+  bool have_emg = false;
+  std::uint64_t last_emg_ns = 0;
+  std::uint64_t tick_base = 0;  // LP-BUS ticks are 32 bits: unwrapped here
+  std::uint32_t last_ticks = 0;
+  bool have_ticks = false;
+  double last_t = -INFINITY;
+
+  Parsers(const ReaderConfig& c)
+      : armband(arm::DecoderOptions{.reorder_window = c.reorder_window}),
+        lpbus(lp::ParserOptions{.config = c.lpbus_config}),
+        emg(std::size_t(c.emg_channels)) {}
+};
+
+StreamReader::StreamReader(StreamRole role, const std::string& url, const ReaderConfig& config, Inbox& inbox)
+    : role_(role),
+      url_(url),
+      config_(config),
+      inbox_(inbox),
+      source_(transport::open_source(transport::Endpoint::parse(url))),
+      parsers_(std::make_unique<Parsers>(config)),
+      staged_(role == StreamRole::emg ? kRowHeader + std::size_t(config.emg_channels) : kImuRowWidth),
+      incoming_(staged_.width()) {}
+
+StreamReader::~StreamReader() { stop(); }
+
+void StreamReader::start() { thread_ = std::thread([this] { run(); }); }
+
+void StreamReader::stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+ReaderCounters StreamReader::snapshot() const noexcept {
+  ReaderCounters c = retired_;
+  const auto add = [&c](const drivers::FrameCounters& f) {
+    c.frames_ok += long(f.frames_ok);
+    c.frames_bad += long(f.frames_bad);
+    c.bytes_skipped += long(f.bytes_skipped);
+  };
+  if (role_ == StreamRole::emg) {
+    const arm::DecoderCounters a = parsers_->armband.counters();
+    add(a);
+    c.lost += long(a.lost);
+    c.duplicates += long(a.duplicates);
+    c.late += long(a.late);
+    c.reordered += long(a.reordered);
+  } else {
+    const lp::ParserCounters l = parsers_->lpbus.counters();
+    add(l);
+    c.lost += long(l.frames_lost);
+  }
+  c.bytes = bytes_;
+  c.samples = samples_;
+  c.concealed = concealed_;
+  c.unusable = unusable_;
+  c.reconnects = source_->reconnects();
+  return c;
+}
+
+void StreamReader::note(const std::string& message) {
+  if (warned_) return;  // once per stream: a stream of bad frames must not flood stderr
+  warned_ = true;
+  std::lock_guard lock(inbox_.mutex);
+  inbox_.messages.push_back(std::string(role_name(role_)) + " (" + url_ + "): " + message);
+}
+
+double StreamReader::session_time(double device_s, double arrival, bool observe) {
+  Parsers& p = *parsers_;
+  if (config_.device_clock) return device_s;
+  if (observe) p.clock.observe(device_s, arrival);
+  // The estimate moves as pairs come in; the Decoder needs each stream's times increasing.
+  const double t = std::max(p.clock.to_session(device_s), std::nextafter(p.last_t, INFINITY));
+  p.last_t = t;
+  return t;
+}
+
+void StreamReader::emit_emg(std::uint64_t device_ns, const float* values, bool concealed, double arrival) {
+  double* row = staged_.push();
+  row[0] = session_time(double(device_ns) / 1e9, arrival, false);
+  row[1] = arrival;
+  row[2] = concealed ? 1.0 : 0.0;
+  std::copy_n(values, config_.emg_channels, row + kRowHeader);
+  ++samples_;
+  if (concealed) ++concealed_;
+}
+
+void StreamReader::on_emg_frame(const drivers::armband::FrameView& v, double arrival) {
+  Parsers& p = *parsers_;
+  const arm::Header& h = v.header;
+  if (h.kind != arm::StreamKind::emg || h.channels != config_.emg_channels) {
+    ++unusable_;
+    note("armband frames of kind '" + std::string(arm::to_string(h.kind)) + "' with " + std::to_string(h.channels) +
+         " channels, the model reads emg with " + std::to_string(config_.emg_channels) + "; they are dropped");
+    return;
+  }
+  const auto period_ns = std::uint64_t(std::llround(1e9 / config_.emg_rate_hz));
+  const std::uint64_t frame_period = h.samples > 1 ? h.sample_period_ns : period_ns;
+  const std::uint64_t last_ns = h.device_time_ns + (h.samples - 1u) * frame_period;
+  if (!config_.device_clock) p.clock.observe(double(last_ns) / 1e9, arrival);  // sent after its last sample
+  // Lost frames: the samples they held are concealed (the last sample
+  // repeated at their times), up to max_gap_s, so that the windows stay
+  // on the armband's sample grid; longer gaps stay gaps for the Decoder.
+  if (p.have_emg && h.device_time_ns > p.last_emg_ns + period_ns + period_ns / 2) {
+    const std::uint64_t gap = h.device_time_ns - p.last_emg_ns;
+    if (double(gap) <= config_.max_gap_s * 1e9) {
+      const std::uint64_t missing = std::uint64_t(std::llround(double(gap) / double(period_ns))) - 1;
+      for (std::uint64_t k = 1; k <= missing; ++k) emit_emg(p.last_emg_ns + k * period_ns, p.emg.data(), true, arrival);
+    }
+  }
+  for (std::size_t k = 0; k < h.samples; ++k) {
+    for (std::size_t c = 0; c < h.channels; ++c) p.emg[c] = float(v.value(k, c));
+    const std::uint64_t ns = h.device_time_ns + k * frame_period;
+    if (p.have_emg && ns <= p.last_emg_ns) continue;  // not after the last one: the Decoder would reject it anyway
+    emit_emg(ns, p.emg.data(), false, arrival);
+    p.last_emg_ns = ns;
+    p.have_emg = true;
+  }
+}
+
+void StreamReader::parse(const std::uint8_t* data, std::size_t n, double arrival) {
+  Parsers& p = *parsers_;
+  const std::span<const std::uint8_t> bytes(data, n);
+  if (role_ == StreamRole::emg) {
+    p.armband.feed(bytes, [&](const arm::FrameView& v) { on_emg_frame(v, arrival); });
+    return;
+  }
+  p.lpbus.feed(bytes, [&](const lp::Sample& s) {
+    const bool motion = s.has(lp::Field::acc) && s.has(lp::Field::gyro), quat = s.has(lp::Field::quaternion);
+    if (role_ == StreamRole::hand ? !motion : !quat) {
+      ++unusable_;
+      note("LP-BUS data frames carry " + s.config.describe() + "; the " +
+           (role_ == StreamRole::hand ? std::string("hand pose needs the gyroscope and accelerometer")
+                                      : std::string("wrist needs the quaternion")) + "; they are dropped");
+      return;
+    }
+    if (p.have_ticks && s.timestamp_ticks < p.last_ticks && p.last_ticks - s.timestamp_ticks > (1u << 31))
+      p.tick_base += std::uint64_t(1) << 32;  // the 32-bit counter wrapped
+    p.last_ticks = s.timestamp_ticks;
+    p.have_ticks = true;
+    // ticks / 400 (not ticks * 0.0025) gives the very doubles k / 400 of a recording on the tick grid.
+    const double device_s = double(p.tick_base + s.timestamp_ticks) / lp::kTicksPerSecond;
+    double* row = staged_.push();
+    row[0] = session_time(device_s, arrival, true);
+    row[1] = arrival;
+    row[2] = quat ? 1.0 : 0.0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      row[kRowHeader + k] = motion ? s.get(lp::Field::acc)[k] : 0.0;
+      row[kRowHeader + 3 + k] = motion ? s.get(lp::Field::gyro)[k] : 0.0;
+    }
+    for (std::size_t k = 0; k < 4; ++k) row[kRowHeader + 6 + k] = quat ? s.get(lp::Field::quaternion)[k] : (k == 0 ? 1.0 : 0.0);
+    ++samples_;
+  });
+  if (p.lpbus.counters().data_undecoded > 0 && !p.lpbus.config())
+    note("LP-BUS data frames before any layout: give --lpbus-config or let the sensor send its GET_CONFIG reply");
+}
+
+void StreamReader::finish_parsers(double arrival) {
+  // Frames held back in the reorder window for a missing one are delivered now.
+  if (role_ == StreamRole::emg)
+    parsers_->armband.finish([&](const arm::FrameView& v) { on_emg_frame(v, arrival); });
+  else
+    parsers_->lpbus.finish([](const lp::Sample&) {});  // a frame cut off by the end is counted bad
+}
+
+void StreamReader::run() {
+  std::vector<std::uint8_t> buffer(1 << 16);
+  bool was_connected = false;
+  while (!stop_) {
+    const std::size_t n = source_->read(buffer, std::chrono::milliseconds(50));
+    const double arrival = inbox_.now();
+    const bool connected = source_->connected(), finished = source_->finished();
+    if (n > 0) {
+      bytes_ += long(n);
+      parse(buffer.data(), n, arrival);
+    }
+    const bool closed = (was_connected && !connected) || finished;
+    if (closed) {
+      finish_parsers(arrival);
+      const ReaderCounters c = snapshot();
+      retired_ = c;
+      retired_.bytes = retired_.samples = retired_.concealed = retired_.unusable = retired_.reconnects = 0;
+      parsers_ = std::make_unique<Parsers>(config_);
+    }
+    {
+      std::lock_guard lock(inbox_.mutex);
+      const bool state_change = closed || (connected && !was_connected && ended_);
+      if (!staged_.empty()) {
+        incoming_.take_all(staged_);
+        has_data_ = true;
+      }
+      if (n > 0) last_bytes_at_ = arrival;
+      if (closed) ended_ = true;
+      if (connected && !was_connected) ended_ = false;  // a new link: the stream is back
+      counters_ = snapshot();
+      if (n > 0 || state_change) {
+        inbox_.changed = true;
+        inbox_.cv.notify_one();
+      }
+    }
+    was_connected = connected && !finished;
+    if (finished) break;
+  }
+}
+
+}  // namespace midhmi::cli

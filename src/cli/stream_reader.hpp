@@ -1,0 +1,110 @@
+#pragma once
+// One input stream of `midhmi serve`: a thread that reads the byte source
+// (transport), parses it with the device's driver (armband stream for the
+// sEMG, LP-BUS for the IMUs), puts each sample on the session clock and
+// hands the samples to the main thread through an Inbox.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "midhmi/drivers/armband_stream.hpp"
+#include "midhmi/drivers/lpbus_config.hpp"
+#include "midhmi/transport/byte_stream.hpp"
+#include "sample_ring.hpp"
+
+namespace midhmi::cli {
+
+/// What the reader threads share with the main thread. Everything in a
+/// StreamReader marked "under the inbox lock" is guarded by `mutex`.
+struct Inbox {
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool changed = false;                 ///< new samples or a state change since the main thread looked
+  std::vector<std::string> messages;    ///< problems worth one line on stderr
+  std::chrono::steady_clock::time_point origin = std::chrono::steady_clock::now();
+  double now() const noexcept { return std::chrono::duration<double>(std::chrono::steady_clock::now() - origin).count(); }
+};
+
+enum class StreamRole { emg, hand, forearm };
+const char* role_name(StreamRole r) noexcept;  // "emg", "hand", "forearm"
+
+struct ReaderConfig {
+  int emg_channels = 8;
+  double emg_rate_hz = 2000;
+  double max_gap_s = 0.05;     ///< lost sEMG up to this long is concealed; longer is a gap for the Decoder
+  bool device_clock = false;   ///< true: the devices' own timestamps; false: mapped onto the host clock
+  drivers::lpbus::Config lpbus_config;  ///< until the stream sends a GET_CONFIG reply
+  std::size_t reorder_window = 1;
+};
+
+struct ReaderCounters {
+  long bytes = 0, frames_ok = 0, frames_bad = 0, bytes_skipped = 0;
+  long lost = 0, duplicates = 0, late = 0, reordered = 0;
+  long unusable = 0;   ///< good frames that do not fit: wrong kind or channel count, fields missing, no layout
+  long samples = 0, concealed = 0, reconnects = 0;
+};
+
+/// Row layout of the samples (SampleRing rows):
+///   [0] session time, [1] host time its bytes arrived, [2] flag, then values.
+/// sEMG: flag 1 for a concealed sample; values = the channels.
+/// IMU:  flag 1 when the quaternion is there; values = acc xyz, gyro xyz, quat wxyz.
+inline constexpr std::size_t kRowHeader = 3;
+inline constexpr std::size_t kImuRowWidth = kRowHeader + 10;
+
+class StreamReader {
+ public:
+  /// Opens the source (midhmi::Error naming the URL when it cannot be).
+  StreamReader(StreamRole role, const std::string& url, const ReaderConfig& config, Inbox& inbox);
+  ~StreamReader();
+  StreamReader(const StreamReader&) = delete;
+  StreamReader& operator=(const StreamReader&) = delete;
+
+  void start();
+  void stop();
+
+  StreamRole role() const noexcept { return role_; }
+  const std::string& url() const noexcept { return url_; }
+  // Under the inbox lock:
+  SampleRing& incoming() noexcept { return incoming_; }
+  bool ended() const noexcept { return ended_; }          ///< link closed (or file read) and not reopened
+  bool has_data() const noexcept { return has_data_; }    ///< something arrived, ever
+  double last_bytes_at() const noexcept { return last_bytes_at_; }
+  const ReaderCounters& counters() const noexcept { return counters_; }
+
+ private:
+  struct Parsers;
+  void run();
+  void parse(const std::uint8_t* data, std::size_t n, double arrival);
+  void finish_parsers(double arrival);
+  void on_emg_frame(const drivers::armband::FrameView& v, double arrival);
+  void emit_emg(std::uint64_t device_ns, const float* values, bool concealed, double arrival);
+  double session_time(double device_s, double arrival, bool observe);
+  void note(const std::string& message);
+
+  StreamRole role_;
+  std::string url_;
+  ReaderConfig config_;
+  Inbox& inbox_;
+  std::unique_ptr<transport::ByteSource> source_;
+  std::unique_ptr<Parsers> parsers_;
+  SampleRing staged_, incoming_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  // Under the inbox lock:
+  bool ended_ = false, has_data_ = false;
+  double last_bytes_at_ = -1;
+  ReaderCounters counters_;
+  // Reader thread only:
+  ReaderCounters retired_;  // of the parsers of earlier connections
+  long samples_ = 0, concealed_ = 0, unusable_ = 0, bytes_ = 0;
+  bool warned_ = false;
+  ReaderCounters snapshot() const noexcept;
+};
+
+}  // namespace midhmi::cli

@@ -1,0 +1,423 @@
+// midhmi replay into midhmi serve over loopback TCP, against midhmi decode
+// on the same recording: the online path computes what the offline one does.
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "midhmi/io/csv.hpp"
+#include "midhmi/io/recording_file.hpp"
+#include "midhmi/sim/session_simulator.hpp"
+#include "midhmi_test.hpp"
+
+namespace midhmi {
+namespace {
+
+using nlohmann::json;
+
+// A simulated session shaped for the small test model (8 channels, 2 kHz,
+// IMUs at 400 Hz): rest, then a cylindrical grasp with a reach, 3 s of it.
+io::Recording session(double end_s = 3.0, double hand_end_s = 1e9) {
+  sim::SimulationOptions o;
+  o.device.name = "test8";
+  o.device.rings = 1;
+  o.device.per_ring = 8;
+  o.device.ring_pitch_mm = 0;
+  o.plan.grasp_s = 2.0;
+  o.plan.rest_s = 0.5;
+  io::Recording r = sim::simulate_session(o, sim::study_subject(7, 1), 1);
+  auto cut = [](std::vector<double>& t, double end) {
+    const auto n = std::size_t(std::lower_bound(t.begin(), t.end(), end) - t.begin());
+    t.resize(n);
+    return Eigen::Index(n);
+  };
+  const Eigen::Index ne = cut(r.emg->t, end_s);
+  r.emg->data.conservativeResize(ne, r.emg->data.cols());
+  for (auto [s, end] : {std::pair{&r.imu_hand, std::min(end_s, hand_end_s)}, std::pair{&r.imu_forearm, end_s}}) {
+    const Eigen::Index n = cut((*s)->t, end);
+    (*s)->acc.conservativeResize(n, 3);
+    (*s)->gyro.conservativeResize(n, 3);
+    (*s)->quat.conservativeResize(n, 4);
+  }
+  r.force.reset();
+  r.mocap.reset();
+  r.labels.reset();
+  r.truth.reset();
+  return r;
+}
+
+std::string model() { return (test::fixtures_dir() / "model_small.safetensors").string(); }
+
+int free_port() {
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t len = sizeof a;
+  ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &len);
+  ::close(s);
+  return ntohs(a.sin_port);
+}
+
+// The commands' receiver: listens before serve starts, reads until serve closes.
+class Collector {
+ public:
+  Collector() : listener_(::socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    EXPECT_EQ(::bind(listener_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    EXPECT_EQ(::listen(listener_, 1), 0);
+    socklen_t len = sizeof a;
+    ::getsockname(listener_, reinterpret_cast<sockaddr*>(&a), &len);
+    port_ = ntohs(a.sin_port);
+    thread_ = std::thread([this] {
+      pollfd p{listener_, POLLIN, 0};
+      if (::poll(&p, 1, 60000) <= 0) return;
+      const int c = ::accept(listener_, nullptr, nullptr);
+      char buf[65536];
+      for (ssize_t n; (n = ::recv(c, buf, sizeof buf, 0)) > 0;) text_.append(buf, std::size_t(n));
+      ::close(c);
+    });
+  }
+  ~Collector() {
+    ::shutdown(listener_, SHUT_RDWR);
+    if (thread_.joinable()) thread_.join();
+    ::close(listener_);
+  }
+  int port() const { return port_; }
+  std::vector<json> lines() {
+    thread_.join();
+    std::vector<json> out;
+    std::istringstream in(text_);
+    for (std::string l; std::getline(in, l);) out.push_back(json::parse(l));
+    return out;
+  }
+
+ private:
+  int listener_, port_ = 0;
+  std::thread thread_;
+  std::string text_;
+};
+
+struct Child {
+  pid_t pid = -1;
+  std::filesystem::path err;
+};
+
+Child spawn_cli(const std::vector<std::string>& args, const std::filesystem::path& err) {
+  Child c{::fork(), err};
+  if (c.pid == 0) {
+    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 2);
+    std::vector<char*> argv{const_cast<char*>(MIDHMI_CLI_PATH)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(MIDHMI_CLI_PATH, argv.data());
+    ::_exit(127);
+  }
+  return c;
+}
+
+int wait_child(const Child& c, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    int status = 0;
+    if (::waitpid(c.pid, &status, WNOHANG) == c.pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (std::chrono::steady_clock::now() > end) {
+      ::kill(c.pid, SIGKILL);
+      ::waitpid(c.pid, &status, 0);
+      return -2;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+// "key=value" from a summary line.
+double field(const std::string& text, const std::string& key) {
+  const auto p = text.find(" " + key + "=");
+  if (p == std::string::npos) {
+    ADD_FAILURE() << "no " << key << " in: " << text;
+    return NAN;
+  }
+  return std::stod(text.substr(p + key.size() + 2));
+}
+
+struct Loopback {
+  int serve_exit = -1;
+  test::CliResult replay;
+  std::string serve_err;
+  std::vector<json> commands;
+};
+
+Loopback run_loopback(const std::filesystem::path& recording, const test::TempDir& dir, const std::string& replay_extra = "") {
+  const int pe = free_port(), ph = free_port(), pf = free_port();
+  const auto url = [](const char* scheme, int port) { return std::string(scheme) + "://127.0.0.1:" + std::to_string(port); };
+  Collector collector;
+  const Child serve = spawn_cli({"serve", "--model", model(), "--emg", url("tcp-listen", pe), "--hand-imu", url("tcp-listen", ph),
+                                 "--forearm-imu", url("tcp-listen", pf), "--commands", url("tcp", collector.port()), "--clock",
+                                 "device", "--quiet"},
+                                dir / "serve.err");
+  Loopback r;
+  // replay waits (up to --connect-timeout) for serve's listeners.
+  r.replay = test::run_cli("replay --recording " + recording.string() + " --emg " + url("tcp", pe) + " --hand-imu " + url("tcp", ph) +
+                           " --forearm-imu " + url("tcp", pf) + " --speed 0 " + replay_extra);
+  r.serve_exit = wait_child(serve, 30);
+  r.serve_err = test::read_file(dir / "serve.err");
+  r.commands = collector.lines();
+  return r;
+}
+
+io::CsvTable decode(const std::filesystem::path& recording, const test::TempDir& dir) {
+  const auto r = test::run_cli("decode --model " + model() + " --recording " + recording.string() + " --out " + (dir / "d.csv").string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return io::CsvTable::read(dir / "d.csv");
+}
+
+const char* kClasses[] = {"Re", "CG", "SG", "LG", "HG", "PP", "TP", "LP"};
+
+// Where two runs' window sequences part, for a failure message.
+std::string first_difference(const io::CsvTable& csv, const std::vector<json>& commands) {
+  for (std::size_t i = 0; i < std::min(csv.rows(), commands.size()); ++i) {
+    const long w = long(csv.value(i, csv.column_index("window")));
+    const double t = csv.value(i, csv.column_index("t"));
+    if (commands[i]["window"].get<long>() != w)
+      return "row " + std::to_string(i) + ": decode window " + std::to_string(w) + " at t=" + std::to_string(t) + ", serve " +
+             commands[i].dump();
+  }
+  std::string gaps;
+  for (std::size_t i = 1; i < commands.size(); ++i)
+    if (commands[i]["window"].get<long>() != commands[i - 1]["window"].get<long>() + 1)
+      gaps += " serve jumps " + std::to_string(commands[i - 1]["window"].get<long>()) + "->" + std::to_string(commands[i]["window"].get<long>());
+  return "the shorter one is a prefix of the longer" + gaps;
+}
+
+// Row i of decode against command c, to the precision the float32 wire
+// formats leave (IMU values travel as float32; sEMG is float32 already).
+void expect_same(const io::CsvTable& csv, std::size_t i, const json& c, bool with_force = true) {
+  auto v = [&](const char* col) { return csv.value(i, csv.column_index(col)); };
+  ASSERT_NEAR(c["t"].get<double>(), v("t"), 1e-9) << "row " << i;
+  ASSERT_EQ(c["window"].get<long>(), long(v("window"))) << "row " << i;
+  ASSERT_EQ(c["valid"].get<bool>(), v("valid") == 1) << "row " << i;
+  ASSERT_EQ(c["predicted"].get<int>(), int(v("predicted"))) << "row " << i;
+  ASSERT_EQ(c["gesture_index"].get<int>(), int(v("gesture"))) << "row " << i;
+  ASSERT_EQ(c["gesture"].get<std::string>(), kClasses[int(v("gesture"))]) << "row " << i;
+  for (const char* k : kClasses) ASSERT_NEAR(c["probabilities"][k].get<double>(), v((std::string("p_") + k).c_str()), 1e-5) << "row " << i;
+  if (with_force) {
+    ASSERT_NEAR(c["force_estimate"].get<double>(), v("force_estimate"), 1e-3) << "row " << i;
+    ASSERT_NEAR(c["grip_force"].get<double>(), v("grip_force"), 1e-3) << "row " << i;
+  }
+  ASSERT_EQ(c["pose_valid"].get<bool>(), v("pose_valid") == 1) << "row " << i;
+  const char* axes[] = {"x", "y", "z"};
+  const char* qaxes[] = {"w", "x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_NEAR(c["hand_position"][k].get<double>(), v((std::string("hand_p") + axes[k]).c_str()), 1e-4) << "row " << i;
+    ASSERT_NEAR(c["robot_position"][k].get<double>(), v((std::string("robot_p") + axes[k]).c_str()), 1e-4) << "row " << i;
+  }
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_NEAR(c["hand_orientation"][k].get<double>(), v((std::string("hand_q") + qaxes[k]).c_str()), 1e-5) << "row " << i;
+    ASSERT_NEAR(c["robot_orientation"][k].get<double>(), v((std::string("robot_q") + qaxes[k]).c_str()), 1e-5) << "row " << i;
+  }
+}
+
+TEST(Loopback, ServeSendsTheCommandsDecodeComputes) {
+  test::TempDir dir("loopback");
+  io::write_recording(dir / "r.h5", session());
+  const io::CsvTable expected = decode(dir / "r.h5", dir);
+  const Loopback run = run_loopback(dir / "r.h5", dir);
+  ASSERT_EQ(run.replay.exit_code, 0) << run.replay.err;
+  ASSERT_EQ(run.serve_exit, 0) << run.serve_err;
+  ASSERT_GT(expected.rows(), 600u);
+  ASSERT_EQ(run.commands.size(), expected.rows()) << run.serve_err << first_difference(expected, run.commands);
+  std::size_t valid = 0;
+  std::map<int, int> gestures;
+  for (std::size_t i = 0; i < expected.rows(); ++i) {
+    expect_same(expected, i, run.commands[i]);
+    if (HasFatalFailure()) return;
+    valid += run.commands[i]["valid"].get<bool>();
+    ++gestures[run.commands[i]["predicted"].get<int>()];
+    const auto latency = run.commands[i]["latency_s"];
+    ASSERT_TRUE(latency.is_number());
+    ASSERT_GE(latency.get<double>(), 0.0);
+  }
+  EXPECT_GT(valid, expected.rows() * 9 / 10);
+  EXPECT_GE(gestures.size(), 2u);  // the comparison covers more than one decision
+  EXPECT_EQ(field(run.serve_err, "emg_lost"), 0);
+  EXPECT_EQ(field(run.serve_err, "hand_lost"), 0);
+  EXPECT_EQ(field(run.serve_err, "forearm_lost"), 0);
+  EXPECT_EQ(field(run.serve_err, "emg_concealed"), 0);
+  EXPECT_EQ(field(run.serve_err, "emg_samples"), 6000);
+  EXPECT_EQ(field(run.serve_err, "hand_samples"), 1200);
+  EXPECT_EQ(field(run.replay.err, "emg_frames"), 750);
+  EXPECT_EQ(field(run.replay.err, "emg_dropped"), 0);
+}
+
+struct Dropped {
+  std::string stream;
+  long index;
+  double first_t, send_t;
+};
+
+std::vector<Dropped> read_drop_log(const std::filesystem::path& p) {
+  std::vector<Dropped> out;
+  std::istringstream in(test::read_file(p));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "stream,index,first_t,send_t");
+  while (std::getline(in, line)) {
+    Dropped d;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream f(line);
+    f >> d.stream >> d.index >> d.first_t >> d.send_t;
+    out.push_back(d);
+  }
+  return out;
+}
+
+TEST(Loopback, LostFramesAreReportedAndChangeOnlyTheWindowsTheyTouch) {
+  test::TempDir dir("loopback-lossy");
+  io::write_recording(dir / "r.h5", session());
+  const io::CsvTable expected = decode(dir / "r.h5", dir);
+  const Loopback run = run_loopback(dir / "r.h5", dir, "--drop 0.02 --seed 3 --drop-log " + (dir / "drops.csv").string());
+  ASSERT_EQ(run.replay.exit_code, 0) << run.replay.err;
+  ASSERT_EQ(run.serve_exit, 0) << run.serve_err;
+  const auto drops = read_drop_log(dir / "drops.csv");
+  std::map<std::string, long> lost;
+  std::map<std::string, long> last_index = {{"emg", 749}, {"hand", 1199}, {"forearm", 1199}};
+  for (const auto& d : drops) {
+    ASSERT_LT(d.index, last_index[d.stream]) << "this seed drops a stream's last frame, which no receiver can notice";
+    ++lost[d.stream];
+  }
+  ASSERT_GT(lost["emg"], 5);
+  ASSERT_GT(lost["hand"], 5);
+  ASSERT_GT(lost["forearm"], 5);
+  for (const char* s : {"emg", "hand", "forearm"}) {
+    EXPECT_EQ(field(run.replay.err, std::string(s) + "_dropped"), lost[s]) << s;
+    EXPECT_EQ(field(run.serve_err, std::string(s) + "_lost"), lost[s]) << s;  // serve reports every loss
+  }
+  EXPECT_EQ(field(run.serve_err, "emg_concealed"), 8 * lost["emg"]);
+  // Concealment keeps the windows on the armband's sample grid: the same windows at the same times.
+  ASSERT_EQ(run.commands.size(), expected.rows());
+
+  // A window is touched by a lost sEMG frame it overlaps, or by a lost IMU
+  // sample next to one of its samples (the wrist is interpolated there).
+  const double length_s = 14 / 2000.0, imu_dt = 1 / 400.0;
+  std::size_t touched = 0, differing = 0;
+  for (std::size_t i = 0; i < expected.rows(); ++i) {
+    const json& c = run.commands[i];
+    const double t = c["t"].get<double>();
+    bool emg_touch = false, imu_touch = false;
+    for (const auto& d : drops) {
+      if (d.stream == "emg" && d.first_t <= t && d.send_t >= t - length_s) emg_touch = true;
+      if (d.stream != "emg" && d.first_t - imu_dt < t && d.first_t + imu_dt > t - length_s) imu_touch = true;
+    }
+    EXPECT_EQ(c["concealed"].get<long>() > 0, emg_touch) << "window " << i;
+    if (emg_touch || imu_touch) {
+      ++touched;
+      continue;
+    }
+    // Untouched: the gesture network sees exactly what decode gave it.
+    auto v = [&](const std::string& col) { return expected.value(i, expected.column_index(col)); };
+    ASSERT_EQ(c["valid"].get<bool>(), v("valid") == 1) << "window " << i;
+    ASSERT_EQ(c["predicted"].get<int>(), int(v("predicted"))) << "window " << i;
+    for (const char* k : kClasses) ASSERT_NEAR(c["probabilities"][k].get<double>(), v(std::string("p_") + k), 1e-5) << "window " << i;
+    // The pose integrates every IMU sample, so a lost one moves it a little for good.
+    for (int k = 0; k < 3; ++k)
+      ASSERT_NEAR(c["hand_position"][k].get<double>(), v(std::string("hand_p") + "xyz"[k]), 5e-3) << "window " << i;
+    differing += c["gesture_index"].get<int>() != int(v("gesture"));
+  }
+  EXPECT_GT(touched, 20u);
+  EXPECT_LT(touched, expected.rows() / 2);
+  // The debounced gesture can lag a touched window by a few windows, no more.
+  EXPECT_LT(differing, expected.rows() / 50);
+}
+
+TEST(Loopback, AStoppedHandImuMakesTheCommandsInvalidAndHold) {
+  test::TempDir dir("loopback-watchdog");
+  io::write_recording(dir / "r.h5", session(3.0, 1.5));  // the hand IMU's link closes at 1.5 s
+  const io::CsvTable expected = decode(dir / "r.h5", dir);
+  const Loopback run = run_loopback(dir / "r.h5", dir);
+  ASSERT_EQ(run.replay.exit_code, 0) << run.replay.err;
+  ASSERT_EQ(run.serve_exit, 0) << run.serve_err;
+  // Every window of the 6000 samples, in order. (decode's Decoder keeps 16
+  // outputs, and the windows that waited for the silent IMU complete at
+  // once when the recording ends: it loses the oldest of them. serve
+  // makes room for them.)
+  ASSERT_EQ(run.commands.size(), std::size_t((6000 - 15) / 8 + 1)) << run.serve_err;
+  for (std::size_t k = 0; k < run.commands.size(); ++k) ASSERT_EQ(run.commands[k]["window"].get<long>(), long(k));
+  ASSERT_GT(expected.rows(), 700u);
+  for (std::size_t i = 0; i < expected.rows(); ++i) {
+    expect_same(expected, i, run.commands[std::size_t(expected.value(i, expected.column_index("window")))]);
+    if (HasFatalFailure()) return;
+  }
+  const json* last_valid = nullptr;
+  std::size_t held = 0;
+  for (const json& c : run.commands) {
+    const double t = c["t"].get<double>();
+    if (t < 1.5 && c["valid"].get<bool>()) last_valid = &c;
+    if (t < 1.5 + 0.1 + 0.01) continue;  // past the watchdog limit (100 ms) and the window
+    ++held;
+    ASSERT_NE(last_valid, nullptr);
+    ASSERT_FALSE(c["valid"].get<bool>()) << c.dump();
+    const auto& flags = c["flags"];
+    ASSERT_NE(std::find(flags.begin(), flags.end(), "hand_imu_silent"), flags.end()) << c.dump();
+    ASSERT_NE(c["reason"].get<std::string>().find("hand_imu_silent"), std::string::npos);
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(c["delta_p"][k].get<double>(), 0.0);
+      ASSERT_EQ(c["robot_position"][k].get<double>(), (*last_valid)["robot_position"][k].get<double>());
+    }
+    ASSERT_EQ(c["grip_force"].get<double>(), (*last_valid)["grip_force"].get<double>());
+  }
+  EXPECT_GT(held, 300u);  // 1.4 s of windows at 250 per second
+  EXPECT_EQ(field(run.serve_err, "hand_samples"), 600);
+}
+
+TEST(Loopback, BadEndpointsAreNamed) {
+  test::TempDir dir("loopback-bad");
+  io::write_recording(dir / "r.h5", session(0.5));
+  auto r = test::run_cli("replay --recording " + (dir / "r.h5").string() + " --emg tcpx://127.0.0.1:1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("endpoint 'tcpx://127.0.0.1:1': unknown scheme 'tcpx'"), std::string::npos) << r.err;
+  r = test::run_cli("replay --recording " + (dir / "r.h5").string() + " --emg tcp://127.0.0.1:" + std::to_string(free_port()) +
+                    " --connect-timeout 0.3");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("emg: nobody took the stream at tcp://127.0.0.1:"), std::string::npos) << r.err;
+  r = test::run_cli("serve --model " + model() + " --emg udp://127.0.0.1:99999 --hand-imu udp://127.0.0.1:0 --commands file://" +
+                    (dir / "c.jsonl").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("endpoint 'udp://127.0.0.1:99999': port out of range"), std::string::npos) << r.err;
+}
+
+TEST(Loopback, MalformedBytesAreCountedNotDecoded) {
+  // A file of garbage with one good sEMG frame's worth of junk: serve reads it, counts, and ends cleanly.
+  test::TempDir dir("loopback-garbage");
+  std::string junk(4096, '\0');
+  std::mt19937 rng(1);
+  for (auto& ch : junk) ch = char(rng());
+  junk.replace(100, 4, "MHAS");  // a false start
+  test::write_file(dir / "emg.bin", junk);
+  test::write_file(dir / "imu.bin", std::string(1000, ':'));  // LP-BUS start bytes and nothing else
+  const auto r = test::run_cli("serve --model " + model() + " --emg file://" + (dir / "emg.bin").string() + " --hand-imu file://" +
+                               (dir / "imu.bin").string() + " --commands file://" + (dir / "c.jsonl").string() + " --quiet");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(field(r.err, "commands"), 0);
+  EXPECT_GE(field(r.err, "emg_bad"), 1);
+  EXPECT_GE(field(r.err, "hand_bad"), 1);
+  EXPECT_EQ(field(r.err, "emg_samples"), 0);
+}
+
+}  // namespace
+}  // namespace midhmi
