@@ -5,6 +5,7 @@
 #include "args.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "trial_selection.hpp"
 #include "midhmi/eval/pose_evaluation.hpp"
 #include "midhmi/io/csv.hpp"
 #include "midhmi/io/imu_csv.hpp"
@@ -16,7 +17,9 @@ int run_pose(int argc, char** argv) {
   Args args("pose", "Estimates the hand pose (position and orientation) from an IMU CSV, one sample at a time.");
   args.required("input", "IMU.csv", "IMU samples (see the columns below)")
       .required("output", "POSE.csv", "where to write the pose, one row per sample ('-' for stdout)")
-      .option("detector", "shoe|ared|mav|column", "stationarity detector; 'column' reads the stationarity column", "shoe")
+      .option("detector", "shoe|ared|mav|column|mlp",
+              "stationarity detector; 'column' reads the stationarity column, 'mlp' the model's network", "shoe")
+      .option("model", "M.safetensors", "with --detector mlp: a model file with a 'zupt' network (midhmi train)")
       .option("estimator", "soft-zupt|ekf|naive",
               "position estimator: the paper's Soft-ZUPT, the ZUPT-aided Kalman filter, or plain integration",
               "soft-zupt")
@@ -41,8 +44,16 @@ int run_pose(int argc, char** argv) {
   if (!args.parse(argc, argv, std::cout)) return 0;
 
   PoseConfig config;
-  std::string detector = args.get_choice("detector", {"shoe", "ared", "mav", "column"});
+  std::string detector = args.get_choice("detector", {"shoe", "ared", "mav", "column", "mlp"});
   config.detector.name = detector == "column" ? "labels" : detector;
+  if (detector == "mlp") {
+    if (!args.has("model")) throw UsageError("--detector mlp needs --model");
+    const std::string model = args.get("model");
+    load_mlp_detector(model);  // fails here, before any output, when the file has no MLP
+    config.detector.make = [model] { return load_mlp_detector(model); };
+  } else if (args.has("model")) {
+    throw UsageError("--model goes with --detector mlp");
+  }
   config.detector.shoe.window_s = config.detector.ared.window_s = config.detector.mav.window_s = args.get_double("window");
   config.detector.shoe.threshold = args.get_double("shoe-threshold");
   config.detector.ared.max_rate_rms = args.get_double("ared-threshold");

@@ -13,6 +13,7 @@
 #include "args.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "trial_selection.hpp"
 #include "midhmi/core/error.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi/train/train_model.hpp"
@@ -169,8 +170,14 @@ int train_from_imu_csv(const Args& args, const train::TrainConfig& c, const trai
     for (const auto& f : files) trials.push_back(io::read_imu_csv(f, o));
     return trials;
   };
-  const auto train_trials = read(args.get_list("imu-csv"));
-  const auto val_trials = args.has("val") ? read(args.get_list("val")) : std::vector<io::ImuCsv>{};
+  auto paths = [](const std::vector<fs::path>& p) {
+    std::vector<std::string> s;
+    for (const auto& x : p) s.push_back(x.string());
+    return s;
+  };
+  const std::string half = args.get_choice("half", {"all", "odd", "even"});
+  const auto train_trials = read(paths(select_trials(args.get_list("imu-csv"), half, "--imu-csv")));
+  const auto val_trials = args.has("val") ? read(paths(select_trials(args.get_list("val"), "all", "--val"))) : std::vector<io::ImuCsv>{};
   auto m = train::train_stationarity_model(train_trials, val_trials, c, progress);
   m.write(args.get("out"));
   if (auto path = args.get_optional("metrics")) {
@@ -194,8 +201,9 @@ int run_train(int argc, char** argv) {
       .option("train", "FILES", "explicit training recordings (instead of --data)")
       .option("val", "FILES", "explicit validation recordings (default: a held-out tail of each training segment)")
       .option("test", "FILES", "explicit test recordings (metrics)")
-      .option("imu-csv", "FILES", "train only the stationarity MLP on IMU CSV trials (midhmi pose format)")
+      .option("imu-csv", "FILES_OR_DIRS", "train only the stationarity MLP on IMU CSV trials (midhmi pose format)")
       .option("label-column", "NAME", "with --imu-csv: the 0/1 stationarity column", "stationary")
+      .option("half", "all|odd|even", "with --imu-csv: every trial, or every other one in name order (odd: 1st, 3rd, ...)", "all")
       .required("out", "MODEL.safetensors", "the model file to write")
       .option("metrics", "METRICS.json", "test (or validation) metrics: gesture CA, confusion, force R2, stationarity accuracy")
       .option("fusion", "dual|data|feature|emg_only", "ADF-Net's fusion of sEMG and wrist orientation", "dual")
@@ -229,7 +237,7 @@ int run_train(int argc, char** argv) {
       "Examples:\n"
       "  midhmi train --data recordings/ --out model.safetensors\n"
       "  midhmi train --train s1.h5,s2.h5,s3.h5 --val s4.h5 --test s5.h5 --fusion emg_only --out m.safetensors\n"
-      "  midhmi train --imu-csv a.csv,b.csv --label-column zv_vicon --out zupt.safetensors\n"
+      "  midhmi train --imu-csv ../shared/data/pyshoe-vicon --half odd --label-column zv_vicon --out zupt.safetensors\n"
       "Progress (stderr): network, epoch, loss, train and validation CA (or R2), items/s, ETA; '*' marks a new best.");
   if (!args.parse(argc, argv, std::cout)) return 0;
   const train::TrainConfig c = config_of(args);

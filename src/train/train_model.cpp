@@ -71,7 +71,7 @@ std::pair<StationaritySamples, StationaritySamples> split_tail(const Stationarit
 
 json network_json(const NetworkReport& r, const std::string& metric) {
   return {{"best_epoch", r.best_epoch + 1}, {"validation_" + metric, r.best_val_metric}, {"train_items", r.train_items},
-          {"validation_items", r.val_items}, {"seconds", r.seconds}};
+          {"validation_items", r.val_items}};
 }
 
 json gesture_metrics(nn::train::AdfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split) {
@@ -203,6 +203,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
                      {"window_s", {c.timing.length_s, c.timing.step_s}},
                      {"networks", json::object()}};
   out.metrics = {{"split", scored_name}};
+  json seconds = json::object();
 
   // ADF-Net.
   models::AdfConfig adf_cfg;
@@ -218,6 +219,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
   out.adf = std::make_unique<nn::train::AdfNetTrain<float>>(adf_cfg, seeds.next(), c.adf.dropout);
   const NetworkReport adf_rep = train_adf(*out.adf, d, c.adf, pool, seeds.next(), progress);
   provenance["networks"]["adf"] = network_json(adf_rep, "CA");
+  seconds["adf"] = adf_rep.seconds;  // in the metrics only: the file stays the same bit for bit
   out.metadata.networks["adf"] = adf_cfg.to_json();
   if (!scored.empty()) out.metrics["gesture"] = gesture_metrics(*out.adf, d, scored);
 
@@ -241,6 +243,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
       auto net = std::make_unique<nn::train::McfNetTrain<float>>(cfg, net_seed);
       const NetworkReport rep = train_mcf(*net, d, int(g), c.mcf, pool, train_seed, progress);
       provenance["networks"]["mcf." + name] = network_json(rep, "R2");
+      seconds["mcf." + name] = rep.seconds;
       out.metadata.networks["mcf." + name] = cfg.to_json();
       if (!scored.empty()) out.metrics["force"][name] = force_metrics(*net, d, scored, int(g), c.mcf.sequence);
       out.mcf.emplace(name, std::move(net));
@@ -277,6 +280,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
       out.zupt = std::make_unique<nn::train::StationarityMlpTrain<float>>(zupt_seed);
       const NetworkReport rep = train_mlp(*out.zupt, train, val.y.empty() ? nullptr : &val, c.mlp, pool, zupt_train_seed, progress);
       provenance["networks"]["zupt"] = network_json(rep, "CA");
+      seconds["zupt"] = rep.seconds;
       provenance["networks"]["zupt"]["labels"] = train.label_source;
       out.metadata.networks["zupt"] = {{"type", "stationarity_mlp"}};
       const StationaritySamples test = concat(test_parts.empty() ? val_parts : test_parts);
@@ -291,6 +295,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
   out.metadata.wrist = c.wrist;
   out.metadata.extra["training"] = provenance;
   out.metrics["training"] = provenance["networks"];
+  out.metrics["training_seconds"] = seconds;
   return out;
 }
 
@@ -323,7 +328,7 @@ TrainedModel train_stationarity_model(const std::vector<io::ImuCsv>& train, cons
   out.metadata.extra["training"] = {{"midhmi", library_version()}, {"seed", c.seed}, {"threads", c.threads},
                                     {"splits", {{"train", sources}}}, {"networks", {{"zupt", net}}}};
   out.metrics = {{"split", "validation"}, {"stationarity", {{"accuracy", rep.best_val_metric}, {"samples", val.y.size()}}},
-                 {"training", {{"zupt", net}}}};
+                 {"training", {{"zupt", net}}}, {"training_seconds", {{"zupt", rep.seconds}}}};
   return out;
 }
 
