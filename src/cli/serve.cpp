@@ -77,6 +77,9 @@ class Server {
     if (emg_index_ == 0 || !e.queue.empty() || now - e.last_bytes_at <= d_.metadata().window.step / d_.metadata().window.rate_hz) return;
     for (const auto& s : in_)
       if (!s.queue.empty()) return;
+    // On the devices' clock a pause of the sender is no silence of the
+    // device until it outlasts the merge's patience too.
+    if (device_clock_ && now - e.last_bytes_at <= merge_wait_s_) return;
     // The session time now: on the host clock it is the host's; on the
     // devices' clock, the last sEMG time plus the silence since.
     const double session_now = device_clock_ ? last_emg_t_ + (now - e.last_bytes_at) : now;

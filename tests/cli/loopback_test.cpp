@@ -169,8 +169,10 @@ Loopback run_loopback(const std::filesystem::path& recording, const test::TempDi
   Collector collector;
   const Child serve = spawn_cli({"serve", "--model", model(), "--emg", url("tcp-listen", pe), "--hand-imu", url("tcp-listen", ph),
                                  "--forearm-imu", url("tcp-listen", pf), "--commands", url("tcp", collector.port()), "--clock",
-                                 "device", "--quiet"},
+                                 "device", "--merge-wait", "5", "--quiet"},
                                 dir / "serve.err");
+  // --merge-wait 5: a sender stalled by a busy machine is waited for, not
+  // overtaken, so the order of the samples (and so the result) is decode's.
   Loopback r;
   // replay waits (up to --connect-timeout) for serve's listeners.
   r.replay = test::run_cli("replay --recording " + recording.string() + " --emg " + url("tcp", pe) + " --hand-imu " + url("tcp", ph) +
