@@ -55,7 +55,7 @@ struct DecoderOptions {
   double max_acc_m_s2 = 200.0;
   double max_gyro_rad_s = 50.0;
   double max_quat_norm_error = 0.1;  ///< | |q| - 1 | above this: not a unit quaternion
-  std::size_t output_queue = 16;     ///< outputs kept until polled (older ones are dropped and counted)
+  std::size_t output_queue = 16;     ///< outputs kept until polled (older ones are dropped and counted); at least the windows of the sample ring
 };
 
 /// Why an output is not valid (bit flags; 0 = valid).

@@ -124,6 +124,10 @@ train::TrainConfig config_of(const Args& args) {
   c.attention = !args.has("no-attention");
   if (args.has("force-fusion")) c.force_fusion = args.get_choice("force-fusion", {"dual", "emg_only"}) == "dual" ? models::McfFusion::dual : models::McfFusion::emg_only;
   c.hidden = int(args.get_int("hidden"));
+  c.kernel = int(args.get_int("kernel"));
+  c.fe_blocks = int(args.get_int("fe-blocks"));
+  if (c.kernel < 1 || c.kernel % 2 == 0) throw UsageError("--kernel must be odd and positive");
+  if (c.fe_blocks < 1) throw UsageError("--fe-blocks must be at least 1");
   c.lstm_hidden = int(args.get_int("lstm-hidden"));
   c.timing.length_s = args.get_double("window");
   c.timing.step_s = args.get_double("step");
@@ -220,6 +224,8 @@ int run_train(int argc, char** argv) {
       .option("window", "SECONDS", "window length", number(signal::WindowTiming{}.length_s))
       .option("step", "SECONDS", "window step", number(signal::WindowTiming{}.step_s))
       .option("hidden", "N", "ADF-Net fc1 width", "128")
+      .option("kernel", "K", "convolution kernel of the feature extractors (odd)", "5")
+      .option("fe-blocks", "N", "residual blocks per feature extractor", "2")
       .option("lstm-hidden", "N", "MCF-Net LSTM width", "64")
       .option("preprocessing", "auto|none|FILE.json",
               "sEMG filters (auto: 20-450 Hz band-pass + mains notch at rates >= 1 kHz, none below)", "auto")

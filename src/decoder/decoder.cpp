@@ -184,7 +184,11 @@ struct Decoder::Impl {
     pc.estimator.name = o.pose_estimator;
     pose = std::make_unique<HandPoseEstimator>(pc.options, pose_detector(model, o, o.imu_rate_hz), make_position_estimator(pc.estimator));
 
-    queue.resize(std::max<std::size_t>(1, o.output_queue));
+    // One advance can complete every window of the sample ring at once (a
+    // stream that went silent, flush()): the queue holds at least that many,
+    // so that a caller who polls after each push never loses an output.
+    const std::size_t ring_windows = capacity / std::size_t(step) + 2;
+    queue.resize(std::max({std::size_t(1), o.output_queue, ring_windows}));
     for (auto& q : queue) q.probabilities.resize(Eigen::Index(classes.size()));
   }
 

@@ -177,6 +177,25 @@ TEST(Decoder, HoldsPositionAndGripWhenAStreamStops) {
   EXPECT_NEAR(holds, 0.3 / 0.004, 3);  // step 8 samples at 2 kHz
 }
 
+TEST(Decoder, NoWindowIsLostWhenAStreamStopsBeforeTheEnd) {
+  // The hand IMU ends at 1.5 s of 3 s: the windows after it still come out
+  // (invalid), every one of them, none dropped from the output queue.
+  io::Recording r = recording(3.0, 4);
+  io::ImuStream& h = *r.imu_hand;
+  h.t.resize(600);
+  h.acc.conservativeResize(600, 3);
+  h.gyro.conservativeResize(600, 3);
+  h.quat.conservativeResize(600, 4);
+  Decoder d = Decoder::from_file(kModel);
+  const auto out = decode_all(d, r);
+  const long expected = (long(r.emg->size()) - 15) / 8 + 1;
+  ASSERT_EQ(long(out.size()), expected);
+  EXPECT_EQ(d.stats().dropped_outputs, 0);
+  for (std::size_t i = 0; i < out.size(); ++i) EXPECT_EQ(out[i].window, long(i));
+  EXPECT_FALSE(out.back().valid);
+  EXPECT_TRUE(out.back().flags & kHandImuSilent) << describe_flags(out.back().flags);
+}
+
 TEST(Decoder, RejectsAndCountsBadSamples) {
   Decoder d = Decoder::from_file(kModel);
   std::vector<float> x(8, 1.0f);
