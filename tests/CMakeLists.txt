@@ -44,3 +44,14 @@ add_test(NAME consumer_find_package
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(consumer_find_package PROPERTIES LABELS install TIMEOUT 600)
+
+# python/midhmi_torch against the C++ side: strict loading of trained and
+# default model files, outputs against `midhmi infer`. Debian's interpreter
+# (where python3-torch lives); skipped (77) without PyTorch.
+find_program(MIDHMI_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(MIDHMI_SYSTEM_PYTHON AND TARGET midhmi_cli)
+  add_test(NAME python_midhmi_torch
+    COMMAND ${CMAKE_COMMAND} -E env MIDHMI_CLI=$<TARGET_FILE:midhmi_cli>
+      ${MIDHMI_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/python/tests/run_tests.py)
+  set_tests_properties(python_midhmi_torch PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

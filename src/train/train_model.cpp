@@ -74,6 +74,25 @@ json network_json(const NetworkReport& r, const std::string& metric) {
           {"validation_items", r.val_items}};
 }
 
+// CA of each recording of a split (its windows, in all_windows() order).
+json per_recording(const std::vector<WindowRef>& windows, const std::vector<int>& truth, const std::vector<int>& predicted) {
+  std::map<std::string, std::pair<long, long>> right_total;
+  std::vector<std::string> order;
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    const std::string& source = windows[i].session->source;
+    if (!right_total.count(source)) order.push_back(source);
+    auto& rt = right_total[source];
+    rt.first += truth[i] == predicted[i];
+    ++rt.second;
+  }
+  json out = json::object();
+  for (const auto& source : order) {
+    const auto& [right, total] = right_total[source];
+    out[source] = {{"CA", double(right) / double(total)}, {"windows", total}};
+  }
+  return out;
+}
+
 json gesture_metrics(nn::train::AdfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split) {
   const auto windows = all_windows(split);
   const auto predicted = predict_adf(net, windows, d.samples);
@@ -95,7 +114,8 @@ json gesture_metrics(nn::train::AdfNetTrain<float>& net, const Dataset& d, const
           {"confusion_matrix", confusion},
           {"confusion_matrix_rows", "true class; columns: predicted class"},
           {"recall", per_class},
-          {"macro_F1", signal::macro_f1(cm)}};
+          {"macro_F1", signal::macro_f1(cm)},
+          {"per_recording", per_recording(windows, truth, predicted)}};
 }
 
 json force_metrics(nn::train::McfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split, int gesture,
