@@ -21,6 +21,8 @@ bool interpolate(const std::vector<double>& t, const std::vector<double>& v, dou
   return true;
 }
 
+bool is_rest_name(const std::string& name) { return name == "Re" || name == "rest" || name == "neutral"; }
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -45,8 +47,9 @@ DecodedWindow DecodedWindow::of(const DecoderOutput& o) {
 }
 
 DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWindow>& decoded,
-                             const std::vector<std::string>& classes, double window_length_s) {
+                             const std::vector<std::string>& classes, double window_length_s, double grasp_onset_s) {
   DecodeMetrics m;
+  m.grasp_onset_s = grasp_onset_s;
   m.classes = classes;
   const std::size_t k = classes.size();
   m.confusion.assign(k, std::vector<long>(k, 0));
@@ -119,6 +122,30 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
     m.median_delay_s = median(delays);
   }
 
+  // Online grasp success (the paper's table): the debounced gesture is the
+  // grasp within grasp_onset_s of the label's onset and holds until its release.
+  if (r.labels) {
+    for (std::size_t i = 0; i < r.labels->size(); ++i) {
+      const int g = to_class[std::size_t(r.labels->gesture[i])];
+      if (g < 0 || is_rest_name(classes[std::size_t(g)])) continue;
+      const double onset = r.labels->t_start[i], release = r.labels->t_end[i];
+      GraspOutcome& o = m.grasp_success[classes[std::size_t(g)]];
+      ++o.attempts;
+      bool caught = false, held = true;
+      for (const auto& w : decoded) {
+        if (w.window < 0 || w.t < onset || w.t > release) continue;
+        if (!caught) {
+          if (w.t > onset + grasp_onset_s) break;
+          caught = w.gesture == g;
+        } else if (w.gesture != g) {
+          held = false;
+          break;
+        }
+      }
+      o.successes += caught && held;
+    }
+  }
+
   // Pose against motion capture: displacements from the first valid output.
   if (r.mocap && r.mocap->size() > 1) {
     std::vector<double> mt = r.mocap->t, px, py, pz;
@@ -168,6 +195,8 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
 nlohmann::json DecodeMetrics::to_json() const {
   nlohmann::json f = nlohmann::json::object();
   for (const auto& [name, x] : force) f[name] = {{"windows", x.windows}, {"r2", x.r2}, {"rmse_n", x.rmse}};
+  nlohmann::json g = nlohmann::json::object();
+  for (const auto& [name, x] : grasp_success) g[name] = {{"attempts", x.attempts}, {"successes", x.successes}};
   return {{"windows", windows},
           {"valid_windows", valid_windows},
           {"labelled_windows", labelled_windows},
@@ -178,6 +207,8 @@ nlohmann::json DecodeMetrics::to_json() const {
           {"transition_delay_mean_s", mean_delay_s},
           {"transition_delay_median_s", median_delay_s},
           {"force", f},
+          {"grasp_success", g},
+          {"grasp_onset_s", grasp_onset_s},
           {"force_all", {{"windows", force_all.windows}, {"r2", force_all.r2}, {"rmse_n", force_all.rmse}}},
           {"pose_samples", pose_samples},
           {"position_rmse_m", position_rmse_m},

@@ -31,6 +31,12 @@ struct ForceFit {
   double r2 = 0, rmse = 0;
 };
 
+/// One grasp gesture's online success: grasps it was asked for, and those
+/// the debounced output caught within the onset time and held to release.
+struct GraspOutcome {
+  int attempts = 0, successes = 0;
+};
+
 struct DecodeMetrics {
   long windows = 0, valid_windows = 0, labelled_windows = 0;
   double ca_raw = 0;        ///< arg-max of each valid window against the label at its centre
@@ -44,14 +50,18 @@ struct DecodeMetrics {
   double position_drift_m_per_min = 0;
   double orientation_error_deg = 0;  ///< mean angle between W_q_H and motion capture's
   double orientation_p95_deg = 0;
+  std::map<std::string, GraspOutcome> grasp_success;  ///< per grasp gesture (rest is not a grasp)
+  double grasp_onset_s = 1.0;
   std::vector<std::vector<long>> confusion;  ///< true x debounced, over labelled valid windows
   std::vector<std::string> classes;
   nlohmann::json to_json() const;
 };
 
 /// `window_length_s` is the model's window (for the centre of each window).
-/// Classes are matched to the recording's label names by name.
+/// Classes are matched to the recording's label names by name. A grasp
+/// succeeds when the debounced gesture turns to it within `grasp_onset_s`
+/// of the labelled onset and stays until the labelled release.
 DecodeMetrics decode_metrics(const io::Recording& truth, const std::vector<DecodedWindow>& decoded,
-                             const std::vector<std::string>& classes, double window_length_s);
+                             const std::vector<std::string>& classes, double window_length_s, double grasp_onset_s = 1.0);
 
 }  // namespace midhmi::eval
