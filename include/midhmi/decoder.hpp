@@ -47,6 +47,9 @@ struct DecoderOptions {
   std::string pose_detector = "auto";
   std::string pose_estimator = "soft-zupt";
   double imu_rate_hz = 400.0;                     ///< nominal hand IMU rate (for the detectors' windows)
+  /// world_q_imuworld of this session (`midhmi calibrate`), in place of the
+  /// model file's: the IMUs' world moves with every set-up, the networks do not.
+  std::optional<Quatd> q_offset;
   GravityMode hand_gravity = GravityMode::included;
   /// Attitude from the hand IMU's own quaternion (when pushed) or the attitude filter.
   AttitudeSource hand_attitude = AttitudeSource::imu_quaternion;

@@ -14,4 +14,5 @@ int run_train(int argc, char** argv);
 int run_replay(int argc, char** argv);
 int run_serve(int argc, char** argv);
 int run_report(int argc, char** argv);
+int run_demo(int argc, char** argv);
 }  // namespace midhmi::cli

@@ -23,6 +23,7 @@ DecoderOptions decoder_options(const Args& args) {
   o.pose_detector = args.get_choice("detector", {"auto", "mlp", "shoe", "ared", "mav"});
   o.watchdog_s = args.get_double("watchdog");
   o.max_speed_m_s = args.get_double("max-speed");
+  if (auto q = args.get_optional("q-offset")) o.q_offset = parse_quaternion(*q, "--q-offset");
   return o;
 }
 
@@ -32,7 +33,8 @@ void add_decoder_options(Args& args) {
       .option("estimator", "soft-zupt|ekf", "hand position estimator", "soft-zupt")
       .option("detector", "auto|mlp|shoe|ared|mav", "stationarity detector (auto: the model's MLP if it has one)", "auto")
       .option("watchdog", "SECONDS", "a needed stream silent longer than this makes the command hold", "0.1")
-      .option("max-speed", "M_S", "the command's translation limit", "1.0");
+      .option("max-speed", "M_S", "the command's translation limit", "1.0")
+      .option("q-offset", "W,X,Y,Z", "this session's world_q_imuworld (midhmi calibrate), in place of the model file's");
 }
 
 int run_decode(int argc, char** argv) {

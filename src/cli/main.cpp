@@ -21,6 +21,7 @@ struct Command {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
+      {"demo", "decode a simulated session of a new subject with the default model: table and report", midhmi::cli::run_demo},
       {"pose", "estimate the hand pose from an IMU CSV (Soft-ZUPT or ZUPT-EKF)", midhmi::cli::run_pose},
       {"calibrate", "estimate q_offset (IMU world to motion-capture world) with Ceres", midhmi::cli::run_calibrate},
       {"simulate", "simulate sessions with ground truth (synthetic data)", midhmi::cli::run_simulate},

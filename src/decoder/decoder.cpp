@@ -130,6 +130,7 @@ struct Decoder::Impl {
 
   // Outputs waiting to be polled.
   std::vector<DecoderOutput> queue;
+  Quatd q_offset;  ///< the options' or the model file's
   std::size_t queue_head = 0, queue_size = 0;
   DecoderStats stats;
   double newest_t = -1e300;
@@ -178,7 +179,8 @@ struct Decoder::Impl {
     next_window_end = length;
 
     PoseConfig pc;
-    pc.options.q_offset = meta.q_offset;
+    q_offset = o.q_offset ? *o.q_offset : meta.q_offset;
+    pc.options.q_offset = q_offset;
     pc.options.gravity_mode = o.hand_gravity;
     pc.options.attitude = o.hand_attitude;
     pc.estimator.name = o.pose_estimator;
@@ -211,7 +213,7 @@ struct Decoder::Impl {
         const bool fore_waiting = cf == QuatRing::Cover::not_yet && now - t <= o.watchdog_s;
         if (hand_waiting || fore_waiting) break;
         if (ch == QuatRing::Cover::yes && cf == QuatRing::Cover::yes) {
-          const Quatd q = wrist(apply_offset(model.metadata().q_offset, f), apply_offset(model.metadata().q_offset, h));
+          const Quatd q = wrist(apply_offset(q_offset, f), apply_offset(q_offset, h));
           wrist_ring.col(Eigen::Index(s)) << float(q.w()), float(q.x()), float(q.y()), float(q.z());
         } else {
           valid = false;

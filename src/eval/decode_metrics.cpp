@@ -21,6 +21,8 @@ bool interpolate(const std::vector<double>& t, const std::vector<double>& v, dou
   return true;
 }
 
+constexpr double grasp_release_tolerance_s = 0.2;
+
 bool is_rest_name(const std::string& name) { return name == "Re" || name == "rest" || name == "neutral"; }
 
 double median(std::vector<double> v) {
@@ -123,7 +125,10 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
   }
 
   // Online grasp success (the paper's table): the debounced gesture is the
-  // grasp within grasp_onset_s of the label's onset and holds until its release.
+  // grasp within grasp_onset_s of the label's onset and holds until its
+  // release; letting go up to grasp_release_tolerance_s early is no failure (the
+  // muscles relax before the labelled release, and a robot hand that opens
+  // then drops nothing the person still holds).
   if (r.labels) {
     for (std::size_t i = 0; i < r.labels->size(); ++i) {
       const int g = to_class[std::size_t(r.labels->gesture[i])];
@@ -133,7 +138,7 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
       ++o.attempts;
       bool caught = false, held = true;
       for (const auto& w : decoded) {
-        if (w.window < 0 || w.t < onset || w.t > release) continue;
+        if (w.window < 0 || w.t < onset || w.t > release - grasp_release_tolerance_s) continue;
         if (!caught) {
           if (w.t > onset + grasp_onset_s) break;
           caught = w.gesture == g;

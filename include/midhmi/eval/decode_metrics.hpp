@@ -60,7 +60,8 @@ struct DecodeMetrics {
 /// `window_length_s` is the model's window (for the centre of each window).
 /// Classes are matched to the recording's label names by name. A grasp
 /// succeeds when the debounced gesture turns to it within `grasp_onset_s`
-/// of the labelled onset and stays until the labelled release.
+/// of the labelled onset and stays until the labelled release (0.2 s early
+/// is allowed).
 DecodeMetrics decode_metrics(const io::Recording& truth, const std::vector<DecodedWindow>& decoded,
                              const std::vector<std::string>& classes, double window_length_s, double grasp_onset_s = 1.0);
 

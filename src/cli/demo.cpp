@@ -1,0 +1,195 @@
+// midhmi demo: the whole interface on a session it has never seen. A new
+// simulated subject (a seed and id the default models were not trained
+// on) is decoded with the default model through the live Decoder, sample
+// by sample; the results table goes to stdout and the report page to
+// OUT/index.html.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "args.hpp"
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "midhmi/calib/calibration.hpp"
+#include "midhmi/decoder/recording_player.hpp"
+#include "midhmi/eval/decode_metrics.hpp"
+#include "midhmi/io/recording_file.hpp"
+#include "midhmi/models/default_model.hpp"
+#include "midhmi/report/page.hpp"
+#include "midhmi/sim/session_simulator.hpp"
+
+namespace midhmi::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, std::size_t(p * double(v.size())))];
+}
+
+void append(report::DecodedSession& s, const DecoderOutput& o) {
+  s.t.push_back(o.t);
+  s.window.push_back(o.window);
+  s.valid.push_back(o.valid);
+  s.pose_valid.push_back(o.pose_valid);
+  s.predicted.push_back(o.predicted);
+  s.gesture.push_back(o.gesture);
+  s.force_estimate.push_back(o.force_estimate);
+  s.grip_force.push_back(o.grip_force);
+  const Eigen::Index n = s.hand_position.rows();
+  s.hand_position.conservativeResize(n + 1, 3);
+  s.hand_orientation.conservativeResize(n + 1, 4);
+  s.hand_position.row(n) = o.hand_position.transpose();
+  s.hand_orientation.row(n) << o.hand_orientation.w(), o.hand_orientation.x(), o.hand_orientation.y(), o.hand_orientation.z();
+}
+
+calib::OrientationSeries series(const std::vector<double>& t, const io::Rows<double>& q, double until_s) {
+  calib::OrientationSeries s;
+  for (std::size_t k = 0; k < t.size() && t[k] - t.front() <= until_s; ++k) {
+    const auto i = Eigen::Index(k);
+    s.t.push_back(t[k]);
+    s.q.push_back(Quatd::from_wxyz(q(i, 0), q(i, 1), q(i, 2), q(i, 3)));
+  }
+  return s;
+}
+
+std::string pct(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f %%", 100 * v);
+  return b;
+}
+std::string num(double v, const char* fmt) {
+  char b[48];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+
+void print_table(std::ostream& os, const eval::DecodeMetrics& m, const std::vector<std::string>& classes, double session_s,
+                 const std::vector<double>& cost_us, double step_s) {
+  os << "\n## Gestures (" << m.labelled_windows << " labelled windows)\n\n"
+     << "| CA, arg-max of each window | CA, after the " << "debounce | transitions caught | median delay |\n"
+     << "|---:|---:|---:|---:|\n"
+     << "| " << pct(m.ca_raw) << " | " << pct(m.ca_debounced) << " | " << (m.transitions - m.missed_transitions) << " / "
+     << m.transitions << " | " << num(1000 * m.median_delay_s, "%.0f ms") << " |\n";
+  os << "\n## Grasps: online success (debounced gesture within " << num(m.grasp_onset_s, "%.1f")
+     << " s of the onset, held to the release), and force\n\n"
+     << "| grasp | success | force R2 | force RMSE |\n|---|---:|---:|---:|\n";
+  int attempts = 0, successes = 0;
+  for (const auto& c : classes) {
+    const auto g = m.grasp_success.find(c);
+    if (g == m.grasp_success.end()) continue;
+    attempts += g->second.attempts;
+    successes += g->second.successes;
+    const auto f = m.force.find(c);
+    os << "| " << c << " | " << g->second.successes << " / " << g->second.attempts << " | "
+       << (f != m.force.end() && f->second.windows > 1 ? num(f->second.r2, "%.2f") : std::string("-")) << " | "
+       << (f != m.force.end() && f->second.windows > 0 ? num(f->second.rmse, "%.2f N") : std::string("-")) << " |\n";
+  }
+  os << "| all | " << successes << " / " << attempts << " | " << num(m.force_all.r2, "%.2f") << " | "
+     << num(m.force_all.rmse, "%.2f N") << " |\n";
+  os << "\n## Hand pose against motion capture (" << m.pose_samples << " windows)\n\n"
+     << "| position RMSE | drift | orientation error (mean) | orientation error (p95) |\n|---:|---:|---:|---:|\n"
+     << "| " << num(100 * m.position_rmse_m, "%.1f cm") << " | " << num(100 * m.position_drift_m_per_min, "%.1f cm/min")
+     << " | " << num(m.orientation_error_deg, "%.1f deg") << " | " << num(m.orientation_p95_deg, "%.1f deg") << " |\n";
+  double total_us = 0;
+  for (double c : cost_us) total_us += c;
+  os << "\n## Decoding cost (this machine, one thread)\n\n"
+     << "| per window step, median | p99 | CPU share of real time |\n|---:|---:|---:|\n"
+     << "| " << num(percentile(cost_us, 0.5), "%.0f us") << " | " << num(percentile(cost_us, 0.99), "%.0f us") << " | "
+     << num(100 * total_us * 1e-6 / session_s, "%.1f %%") << " |\n"
+     << "\n(one window step is " << num(1000 * step_s, "%.1f ms") << " of signal; the session lasts "
+     << num(session_s, "%.0f s") << ")\n";
+}
+
+}  // namespace
+
+int run_demo(int argc, char** argv) {
+  Args args("demo",
+            "Simulates a session of a new subject, decodes it with the default model through the live Decoder (sample "
+            "by sample), prints the results and writes the report page.");
+  args.option("model", "M.safetensors", "the model (default: the shipped default model of the profile)")
+      .option("profile", "midhmi|myo", "64-channel 2 kHz armband, or an 8-channel 200 Hz MYO", "midhmi")
+      .option("out", "DIR", "where the report goes (DIR/index.html)", "demo-report")
+      .option("subject", "ID", "the simulated subject (the default models saw subjects 1-4)", "9")
+      .option("seed", "N", "the simulation seed (the default models used 101 and 102)", "909")
+      .option("grasp-s", "SECONDS", "how long each grasp is held", "10")
+      .option("rest-s", "SECONDS", "rest before each grasp", "3")
+      .option("repetitions", "N", "how often each grasp appears", "2")
+      .option("save-recording", "R.h5", "also write the simulated session (e.g. for midhmi decode or report)");
+  add_decoder_options(args);
+  if (!args.parse(argc, argv, std::cout)) return 0;
+
+  sim::SimulationOptions so;
+  so.device = sim::profile_by_name(args.get_choice("profile", {"midhmi", "myo"}));
+  so.seed = std::uint64_t(args.get_int("seed"));
+  so.plan.grasp_s = args.get_double("grasp-s");
+  so.plan.rest_s = args.get_double("rest-s");
+  so.plan.repetitions = int(args.get_int("repetitions"));
+  if (!(so.plan.grasp_s >= 2.0) || !(so.plan.rest_s >= 0.5) || so.plan.repetitions < 1)
+    throw UsageError("--grasp-s must be at least 2 s, --rest-s at least 0.5 s, --repetitions at least 1");
+  const int subject_id = int(args.get_int("subject"));
+  std::cerr << "midhmi demo: simulating subject " << subject_id << " (seed " << so.seed << ")\n";
+  const io::Recording r = sim::simulate_session(so, sim::study_subject(so.seed, subject_id), 1);
+  if (auto path = args.get_optional("save-recording")) io::write_recording(*path, r);
+  const auto model = args.get_optional("model") ? std::filesystem::path(args.get("model"))
+                                                : models::default_model_for(r.emg->channels());
+  DecoderOptions dopt = decoder_options(args);
+  if (!dopt.q_offset && r.imu_hand && r.mocap) {
+    // The session's calibration, as a user makes it before teleoperating:
+    // q_offset from the first 30 s of hand IMU and motion-capture orientations.
+    const calib::OrientationSeries imu = series(r.imu_hand->t, r.imu_hand->quat, 30.0);
+    const calib::OrientationSeries mocap = series(r.mocap->t, r.mocap->quat, 30.0);
+    const auto rep = calib::calibrate(imu, mocap);
+    dopt.q_offset = rep.q_offset;
+    std::cerr << "midhmi demo: q_offset calibrated on the first 30 s: " << num(rep.q_offset.w(), "%.4f") << ", "
+              << num(rep.q_offset.x(), "%.4f") << ", " << num(rep.q_offset.y(), "%.4f") << ", " << num(rep.q_offset.z(), "%.4f")
+              << "\n";
+  }
+  Decoder d = Decoder::from_file(model, dopt);
+  const auto& w = d.metadata().window;
+  const double session_s = r.emg->t.back() - r.emg->t.front() + 1 / r.emg->rate_hz;
+  std::cerr << "midhmi demo: decoding " << num(session_s, "%.0f") << " s with " << model.string() << "\n";
+
+  report::DecodedSession decoded;
+  decoded.source = "demo";
+  decoded.classes = d.class_names();
+  std::vector<eval::DecodedWindow> kept;
+  std::vector<double> cost_us;
+  Clock::time_point resumed = Clock::now();
+  decoder::play_recording(
+      d, r,
+      [&](const DecoderOutput& o) {
+        // The decoder's work since the last output: the pushes of this window step.
+        const auto now = Clock::now();
+        if (o.window >= 0) cost_us.push_back(std::chrono::duration<double, std::micro>(now - resumed).count());
+        append(decoded, o);
+        kept.push_back(eval::DecodedWindow::of(o));
+        resumed = Clock::now();
+      },
+      "simulated session");
+  const auto metrics = eval::decode_metrics(r, kept, d.class_names(), w.length / w.rate_hz);
+
+  std::cout << "# midhmi demo: subject " << r.subject << " (simulated, not seen in training), "
+            << num(session_s, "%.0f") << " s, " << r.emg->channels() << " sEMG channels at " << num(r.emg->rate_hz, "%.0f")
+            << " Hz\n";
+  print_table(std::cout, metrics, d.class_names(), session_s, cost_us, double(w.step) / w.rate_hz);
+
+  report::ReportOptions ro;
+  ro.title = "midhmi demo: simulated subject " + r.subject;
+  ro.recording_name = "simulated session of subject " + r.subject;
+  ro.window_length_s = w.length / w.rate_hz;
+  const std::string page = report::build_report(r, decoded, metrics, ro);
+  const std::filesystem::path out_dir = args.get("out");
+  std::filesystem::create_directories(out_dir);
+  OutputFile out((out_dir / "index.html").string());
+  out.stream() << page;
+  out.commit();
+  std::cout << "\nReport: " << (out_dir / "index.html").string() << " (" << page.size() / 1024
+            << " KiB; open it in a browser)\n";
+  return 0;
+}
+
+}  // namespace midhmi::cli
