@@ -4,12 +4,16 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps test-deps configure build test demo default-models bench clean
 
 all: build
 
 deps:
 	@scripts/install-deps.sh
+
+# The tests also open the report in a real browser (Chromium).
+test-deps:
+	@scripts/install-deps.sh --browser
 
 configure: deps
 	@cmake -S . -B $(BUILD) $(CMAKE_FLAGS) >/dev/null
@@ -17,11 +21,17 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-test: build
+test: test-deps build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+# A new simulated subject decoded with the shipped default model: a results
+# table on stdout and demo-report/index.html.
 demo: build
-	@$(BUILD)/examples/example_pose_demo
+	@$(BUILD)/midhmi demo --out demo-report
+
+# Rebuilds models/default-*.safetensors bit for bit (docs/models.md).
+default-models: build
+	scripts/train-default-models.sh $(BUILD) models
 
 bench: build
 	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b --benchmark_min_time=0.2; done

@@ -15,4 +15,5 @@ int run_replay(int argc, char** argv);
 int run_serve(int argc, char** argv);
 int run_report(int argc, char** argv);
 int run_demo(int argc, char** argv);
+int run_eval_ablation(int argc, char** argv);
 }  // namespace midhmi::cli

@@ -68,7 +68,8 @@ std::string num(double v, const char* fmt) {
 }
 
 void print_table(std::ostream& os, const eval::DecodeMetrics& m, const std::vector<std::string>& classes, double session_s,
-                 const std::vector<double>& cost_us, double step_s) {
+                 const std::vector<double>& cost_us, double step_s, const std::string& estimator,
+                 const std::string& other_estimator, const eval::DecodeMetrics& other) {
   os << "\n## Gestures (" << m.labelled_windows << " labelled windows)\n\n"
      << "| CA, arg-max of each window | CA, after the " << "debounce | transitions caught | median delay |\n"
      << "|---:|---:|---:|---:|\n"
@@ -91,9 +92,13 @@ void print_table(std::ostream& os, const eval::DecodeMetrics& m, const std::vect
   os << "| all | " << successes << " / " << attempts << " | " << num(m.force_all.r2, "%.2f") << " | "
      << num(m.force_all.rmse, "%.2f N") << " |\n";
   os << "\n## Hand pose against motion capture (" << m.pose_samples << " windows)\n\n"
-     << "| position RMSE | drift | orientation error (mean) | orientation error (p95) |\n|---:|---:|---:|---:|\n"
-     << "| " << num(100 * m.position_rmse_m, "%.1f cm") << " | " << num(100 * m.position_drift_m_per_min, "%.1f cm/min")
-     << " | " << num(m.orientation_error_deg, "%.1f deg") << " | " << num(m.orientation_p95_deg, "%.1f deg") << " |\n";
+     << "| position estimator | position RMSE | drift | orientation error (mean) | orientation error (p95) |\n"
+     << "|---|---:|---:|---:|---:|\n";
+  for (const auto& [name, p] : {std::pair<std::string, const eval::DecodeMetrics*>{estimator + " (this decode)", &m},
+                                std::pair<std::string, const eval::DecodeMetrics*>{other_estimator, &other}})
+    os << "| " << name << " | " << num(100 * p->position_rmse_m, "%.1f cm") << " | "
+       << num(100 * p->position_drift_m_per_min, "%.1f cm/min") << " | " << num(p->orientation_error_deg, "%.1f deg") << " | "
+       << num(p->orientation_p95_deg, "%.1f deg") << " |\n";
   double total_us = 0;
   for (double c : cost_us) total_us += c;
   os << "\n## Decoding cost (this machine, one thread)\n\n"
@@ -172,10 +177,21 @@ int run_demo(int argc, char** argv) {
       "simulated session");
   const auto metrics = eval::decode_metrics(r, kept, d.class_names(), w.length / w.rate_hz);
 
+  // The other position estimator on the same session, for the pose table:
+  // Soft-ZUPT (the paper's, the default) drifts where the EKF corrects.
+  DecoderOptions other_opt = dopt;
+  other_opt.pose_estimator = dopt.pose_estimator == "ekf" ? "soft-zupt" : "ekf";
+  Decoder other = Decoder::from_file(model, other_opt);
+  std::vector<eval::DecodedWindow> other_kept;
+  decoder::play_recording(other, r, [&](const DecoderOutput& o) { other_kept.push_back(eval::DecodedWindow::of(o)); },
+                          "simulated session");
+  const auto other_metrics = eval::decode_metrics(r, other_kept, d.class_names(), w.length / w.rate_hz);
+
   std::cout << "# midhmi demo: subject " << r.subject << " (simulated, not seen in training), "
             << num(session_s, "%.0f") << " s, " << r.emg->channels() << " sEMG channels at " << num(r.emg->rate_hz, "%.0f")
             << " Hz\n";
-  print_table(std::cout, metrics, d.class_names(), session_s, cost_us, double(w.step) / w.rate_hz);
+  print_table(std::cout, metrics, d.class_names(), session_s, cost_us, double(w.step) / w.rate_hz, dopt.pose_estimator,
+              other_opt.pose_estimator, other_metrics);
 
   report::ReportOptions ro;
   ro.title = "midhmi demo: simulated subject " + r.subject;

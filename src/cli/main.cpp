@@ -29,6 +29,7 @@ const std::vector<Command>& commands() {
       {"decode", "decode a recording offline through the live Decoder, with metrics", midhmi::cli::run_decode},
       {"infer", "run one network of a model file on windows from a safetensors file", midhmi::cli::run_infer},
       {"eval-baselines", "classical sEMG baselines on the Myo Armband Dataset", midhmi::cli::run_eval_baselines},
+      {"eval-ablation", "ADF-Net fusions and MCF-Net inputs, with and without attention, per subject", midhmi::cli::run_eval_ablation},
       {"eval-pose", "evaluate the pose pipelines on trials with reference positions", midhmi::cli::run_eval_pose},
       {"probe", "decode a raw byte capture (LP-BUS, MYO, armband stream) to CSV", midhmi::cli::run_probe},
       {"train", "train ADF-Net, the MCF-Nets and the stationarity MLP on recordings", midhmi::cli::run_train},
