@@ -16,9 +16,11 @@ mkdir -p "$out"
 "$midhmi" train --data "$data/midhmi" --out "$out/default-midhmi.safetensors" --metrics "$out/default-midhmi.metrics.json" \
   --fe-blocks 1 --lstm-hidden 32 --epochs 15 --force-epochs 10 --zupt-epochs 10 --seed 1 --threads 2
 
-# 8-channel MYO profile (200 Hz): the same protocol, the paper's network sizes.
+# 8-channel MYO profile (200 Hz): the same protocol, the paper's network
+# sizes, and the MYO's customary longer windows (260 ms every 50 ms): 75 ms
+# is 15 samples at 200 Hz, too little for 8 channels (docs/models.md).
 "$midhmi" simulate --out "$data/myo" --profile myo --subjects 4 --sessions 5 --grasp-s 10 --rest-s 3 --seed 102 --quiet
 "$midhmi" train --data "$data/myo" --out "$out/default-myo.safetensors" --metrics "$out/default-myo.metrics.json" \
-  --epochs 40 --force-epochs 20 --zupt-epochs 10 --seed 1 --threads 2
+  --window 0.26 --step 0.05 --epochs 30 --force-epochs 10 --zupt-epochs 5 --seed 1 --threads 2
 
 rm -rf "$data"

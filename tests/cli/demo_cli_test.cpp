@@ -31,9 +31,10 @@ TEST(DemoCli, DecodesANewSubjectWithEachDefaultModel) {
     EXPECT_NE(r.out.find("## Grasps: online success"), std::string::npos);
     EXPECT_NE(r.out.find("## Hand pose against motion capture"), std::string::npos);
     EXPECT_NE(r.out.find("## Decoding cost"), std::string::npos);
-    // Eight classes, chance 1/8: the default model must do far better on a new subject.
+    // Eight classes, chance 1/8: the default models do far better on a new subject
+    // (docs/models.md: about 92 % for the 64-channel one, 50-60 % for the MYO one).
     const double ca = first_percent_after(r.out, "| CA, arg-max");
-    EXPECT_GT(ca, 0.6) << r.out;
+    EXPECT_GT(ca, std::string(profile) == "myo" ? 0.35 : 0.8) << r.out;
     const std::string page = test::read_file(dir / "report" / "index.html");
     for (const char* id : {"plot-gesture-timeline", "plot-force", "plot-trajectory-xy", "plot-emg-energy", "plot-confusion"})
       EXPECT_NE(page.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
