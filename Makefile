@@ -23,6 +23,7 @@ build: configure
 
 test: test-deps build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	@if [ -n "$(MIDHMI_CI)" ]; then scripts/ci-sanitizers.sh 10; fi
 
 # A new simulated subject decoded with the shipped default model: a results
 # table on stdout and demo-report/index.html.
