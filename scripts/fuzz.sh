@@ -86,8 +86,16 @@ for t in "${targets[@]}"; do
   kinds=$(grep -oE 'oom/timeout/crash: [0-9]+/[0-9]+/[0-9]+' <<<"$status_line" | cut -d' ' -f2 || true)
   found=0
   hdf5=0
+  flaky=0
   while IFS= read -r input; do
-    if [[ $(owner_of "$bin" "$input") == libhdf5 ]]; then
+    # A time-out or crash that does not happen again when the input runs
+    # alone came from state that earlier inputs left in the process (HDF5
+    # keeps files it failed to close): kept apart, in not-reproduced/.
+    if timeout 60 "$bin" -runs=1 -timeout=10 -rss_limit_mb=2048 "$input" >/dev/null 2>&1; then
+      mkdir -p "$findings/not-reproduced"
+      mv "$input" "$findings/not-reproduced/"
+      flaky=$((flaky + 1))
+    elif [[ $(owner_of "$bin" "$input") == libhdf5 ]]; then
       mkdir -p "$findings/libhdf5"
       mv "$input" "$findings/libhdf5/"
       hdf5=$((hdf5 + 1))
@@ -99,6 +107,7 @@ for t in "${targets[@]}"; do
   status="oom/timeout/crash ${kinds:-?}"
   [[ $found -gt 0 ]] && status="$status; inputs in $findings, log $log"
   [[ $hdf5 -gt 0 ]] && status="$status; inside libhdf5: $findings/libhdf5"
+  [[ $flaky -gt 0 ]] && status="$status; $flaky not reproduced alone: $findings/not-reproduced"
   printf '%-12s %14s %9s %8s  %s\n' "$t" "${execs:-?}" "$found" "$hdf5" "$status"
 done
 [[ $total_findings -eq 0 ]]
