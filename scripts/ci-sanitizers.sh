@@ -14,9 +14,10 @@ jobs=${JOBS:-$(nproc)}
 # The modules that parse files and network bytes, and the decode path.
 modules=(drivers io transport decoder models nn geometry signal)
 build="$root/build-asan"
+mkdir -p "$build"
 cmake -S "$root" -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DMIDHMI_SANITIZE=ON -DMIDHMI_BUILD_BENCH=OFF -DMIDHMI_BUILD_EXAMPLES=OFF >"$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log" >&2; exit 1; }
+  -DMIDHMI_SANITIZE=ON -DMIDHMI_BUILD_BENCH=OFF -DMIDHMI_BUILD_EXAMPLES=OFF >"$build/configure-asan.log" 2>&1 ||
+  { cat "$build/configure-asan.log" >&2; exit 1; }
 cmake --build "$build" -j "$jobs" --target midhmi_cli $(printf 'test_%s ' "${modules[@]}")
 export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$root/fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
