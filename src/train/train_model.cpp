@@ -69,6 +69,15 @@ std::pair<StationaritySamples, StationaritySamples> split_tail(const Stationarit
   return {head, tail};
 }
 
+// The recordings by file name: the model file says what it was trained on
+// without the folders of the machine that trained it (and rebuilds bit for
+// bit from another folder).
+json file_names(const std::vector<std::string>& sources) {
+  json out = json::array();
+  for (const auto& s : sources) out.push_back(std::filesystem::path(s).filename().string());
+  return out;
+}
+
 json network_json(const NetworkReport& r, const std::string& metric) {
   return {{"best_epoch", r.best_epoch + 1}, {"validation_" + metric, r.best_val_metric}, {"train_items", r.train_items},
           {"validation_items", r.val_items}};
@@ -218,7 +227,9 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
   json provenance = {{"midhmi", library_version()},
                      {"seed", c.seed},
                      {"threads", c.threads},
-                     {"splits", {{"train", data.train.sources}, {"validation", data.validation.sources}, {"test", data.test.sources}}},
+                     {"splits", {{"train", file_names(data.train.sources)},
+                                 {"validation", file_names(data.validation.sources)},
+                                 {"test", file_names(data.test.sources)}}},
                      {"validation", tail_validation ? "tails of the training segments" : "recordings"},
                      {"window_s", {c.timing.length_s, c.timing.step_s}},
                      {"networks", json::object()}};
@@ -341,7 +352,7 @@ TrainedModel train_stationarity_model(const std::vector<io::ImuCsv>& train, cons
   out.zupt = std::make_unique<nn::train::StationarityMlpTrain<float>>(seeds.next());
   const NetworkReport rep = train_mlp(*out.zupt, tr, &val, c.mlp, pool, seeds.next(), progress);
   json sources = json::array();
-  for (const auto& t : train) sources.push_back(t.source);
+  for (const auto& t : train) sources.push_back(std::filesystem::path(t.source).filename().string());
   json net = network_json(rep, "CA");
   net["labels"] = tr.label_source;
   out.metadata.networks["zupt"] = {{"type", "stationarity_mlp"}};

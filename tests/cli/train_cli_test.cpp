@@ -73,6 +73,10 @@ TEST_F(TrainCli, TrainsEveryNetworkAndTheFileDecodes) {
   EXPECT_EQ(loaded.metadata().window.length, 15);  // 75 ms at 200 Hz
   EXPECT_EQ(loaded.metadata().window.step, 8);
   EXPECT_EQ(loaded.metadata().extra.at("training").at("seed"), 3);
+  // Provenance names the recordings by file name, not by this machine's folders.
+  const auto& splits = loaded.metadata().extra.at("training").at("splits");
+  EXPECT_EQ(splits.at("train"), json({"S01_session1.h5", "S01_session2.h5", "S01_session3.h5"}));
+  EXPECT_EQ(splits.at("test"), json({"S01_session5.h5"}));
   const Decoder d = Decoder::from_file(model);
   EXPECT_EQ(d.class_names().size(), 8u);
 
