@@ -106,7 +106,8 @@ TEST(ArmbandStream, Int24AndFloatValues) {
   EXPECT_DOUBLE_EQ(v.value(0, 1), -8388607 * 0.25);
   h.format = SampleFormat::float32;
   h.scale = 1.0f;
-  const armband::FrameView w = armband::view(armband::encode_frame(h, hex("00 00 C0 3F 00 00 00 C0")));
+  const Bytes g = armband::encode_frame(h, hex("00 00 C0 3F 00 00 00 C0"));  // the view borrows these bytes
+  const armband::FrameView w = armband::view(g);
   EXPECT_EQ(w.value(0, 0), 1.5);
   EXPECT_EQ(w.value(0, 1), -2.0);
 }

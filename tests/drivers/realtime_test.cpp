@@ -29,6 +29,7 @@ TEST(Realtime, LpbusParserAllocatesNothingPerFrame) {
   std::size_t n = 0;
   const auto count = [&](const lpbus::Sample&) { ++n; };
   p.feed(std::span(s).first(100), count);
+  if (!MIDHMI_FULL_ALLOCATION_COUNT) GTEST_SKIP() << "malloc is owned by the sanitizer in this build";
   midhmi::test::AllocationCounter a;
   for (std::size_t i = 100; i < s.size(); i += 7) p.feed(std::span(s).subspan(i, std::min<std::size_t>(7, s.size() - i)), count);
   p.finish(count);
@@ -49,6 +50,7 @@ TEST(Realtime, MyoBridgeAllocatesNothingPerFrame) {
     void on_imu(const myo::BridgeFrame&, const myo::ImuSample&) override { ++n; }
   } c;
   myo::BridgeParser p;
+  if (!MIDHMI_FULL_ALLOCATION_COUNT) GTEST_SKIP() << "malloc is owned by the sanitizer in this build";
   midhmi::test::AllocationCounter a;
   for (std::size_t i = 0; i < s.size(); i += 13) p.feed(std::span(s).subspan(i, std::min<std::size_t>(13, s.size() - i)), c);
   EXPECT_EQ(a.count(), 0);
@@ -71,6 +73,7 @@ TEST(Realtime, ArmbandDecoderAllocatesNothingAfterAStreamsFirstFrame) {
   std::size_t n = 0;
   const auto count = [&](const armband::FrameView&) { ++n; };
   d.feed(frames[0], count);
+  if (!MIDHMI_FULL_ALLOCATION_COUNT) GTEST_SKIP() << "malloc is owned by the sanitizer in this build";
   midhmi::test::AllocationCounter a;
   d.feed(s, count);
   d.finish(count);

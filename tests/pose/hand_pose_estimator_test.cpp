@@ -145,6 +145,7 @@ TEST(HandPoseEstimator, UpdateAllocatesNothing) {
   const auto traj = reaches();
   sim::ImuModelParams noisy;
   noisy.acc_noise_std = 0.01;
+  if (!MIDHMI_FULL_ALLOCATION_COUNT) GTEST_SKIP() << "malloc is owned by the sanitizer in this build";
   sim::ImuModel model(noisy, 2);
   for (const std::string detector : {"shoe", "ared", "mav", "labels", "shoe+ekf"}) {
     const bool ekf = detector == "shoe+ekf";

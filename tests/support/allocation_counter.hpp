@@ -7,8 +7,8 @@
 // The counter interposes malloc and its relatives (glibc lets an executable
 // replace them for every library it loads), so it sees operator new,
 // Eigen's aligned_malloc and C code alike. Under AddressSanitizer, which
-// owns malloc, only operator new is counted and the tests that need the
-// full count skip (MIDHMI_FULL_ALLOCATION_COUNT is 0 there).
+// owns malloc, nothing is counted and the counting tests skip
+// (MIDHMI_FULL_ALLOCATION_COUNT is 0 there).
 #include <atomic>
 #include <cstddef>
 #include <cstdlib>
@@ -88,15 +88,8 @@ void __libc_free(void*);
   }                                                                                                        \
   extern "C" void free(void* p) { __libc_free(p); }
 #else
-#define MIDHMI_DEFINE_ALLOCATION_COUNTER                                                                   \
-  void* operator new(std::size_t n) {                                                                      \
-    ::midhmi::test::note_allocation();                                                                     \
-    if (void* p = std::malloc(n ? n : 1)) return p;                                                        \
-    throw std::bad_alloc();                                                                                \
-  }                                                                                                        \
-  void* operator new[](std::size_t n) { return ::operator new(n); }                                        \
-  void operator delete(void* p) noexcept { std::free(p); }                                                 \
-  void operator delete[](void* p) noexcept { std::free(p); }                                               \
-  void operator delete(void* p, std::size_t) noexcept { std::free(p); }                                    \
-  void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+// AddressSanitizer owns malloc and operator new (replacing only some of the
+// operator new overloads mixes its allocations with ours: "alloc-dealloc
+// mismatch"), so nothing is counted and the counting tests skip.
+#define MIDHMI_DEFINE_ALLOCATION_COUNTER
 #endif
