@@ -58,10 +58,10 @@ if(MIDHMI_NATIVE)
   # wherever Eigen uses them (GCC bug 105593, fixed in GCC 13), in our code
   # and in every consumer's. AVX2 costs about 10 % on the networks
   # (bench_nn_bench: ADF-Net 0.80 vs 0.73 ms), so GCC 12 stops there.
-  option(MIDHMI_GCC12_AVX512 "With GCC 12, use AVX-512 anyway (and silence its false -Wmaybe-uninitialized)" OFF)
+  option(MIDHMI_GCC12_AVX512 "With GCC 12, use AVX-512 anyway (and silence its false -W(maybe-)uninitialized)" OFF)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     if(MIDHMI_GCC12_AVX512)
-      target_compile_options(midhmi PUBLIC -Wno-maybe-uninitialized)
+      target_compile_options(midhmi PUBLIC -Wno-maybe-uninitialized -Wno-uninitialized)
     else()
       target_compile_options(midhmi PUBLIC -mno-avx512f)
     endif()
