@@ -11,6 +11,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "input_files.hpp"
 #include "midhmi/core/error.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi/train/train_model.hpp"
@@ -47,19 +48,16 @@ int run_eval_ablation(int argc, char** argv) {
       .option("threads", "N", "training threads", "2")
       .flag("no-force", "skip the MCF-Net part");
   if (!args.parse(argc, argv, std::cout)) return 0;
-  // Recordings by subject, sessions in name order.
+  // Recordings by subject.
   std::map<std::string, std::vector<std::pair<std::string, io::Recording>>> by_subject;
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(args.get("data")))
-    if (e.path().extension() == ".h5") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
+  // Sessions in natural order: the last of each subject is its test session.
+  const auto files = expand_inputs({args.get("data")}, {".h5", ".hdf5"}, ".h5 recordings", "--data");
   for (const auto& f : files) {
     io::Recording r = io::read_recording(f);
     by_subject[r.subject].emplace_back(f.string(), std::move(r));
   }
   for (const auto& [subject, sessions] : by_subject)
     if (sessions.size() < 2) throw InputError(args.get("data") + ": subject '" + subject + "' has one session; the ablation needs two or more");
-  if (by_subject.empty()) throw InputError(args.get("data") + ": no .h5 recordings");
 
   std::vector<std::uint64_t> seeds;
   for (const auto& s : args.get_list("seeds")) seeds.push_back(std::uint64_t(std::stoull(s)));

@@ -17,7 +17,7 @@ int run_eval_pose(int argc, char** argv) {
       .option("label-column", "NAME", "the trials' stationarity labels", "zv_vicon")
       .option("shoe-threshold", "G", "SHOE threshold, one for all trials", "500000")
       .option("mlp-model", "M.safetensors", "also Soft-ZUPT and the EKF with this model's stationarity MLP")
-      .option("half", "all|odd|even", "every trial, or every other one in name order (odd: 1st, 3rd, ...)", "all")
+      .option("half", "all|odd|even", "every trial, or every other one in natural name order (odd: 1st, 3rd, ...)", "all")
       .option("reference-handedness", "left|right",
               "handedness of the files' px, py, pz (the PyShoe VICON files are left-handed; see docs/evaluation.md)", "left");
   if (!args.parse(argc, argv, std::cout)) return 0;

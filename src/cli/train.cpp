@@ -13,6 +13,7 @@
 #include "args.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "input_files.hpp"
 #include "trial_selection.hpp"
 #include "midhmi/core/error.hpp"
 #include "midhmi/io/recording_file.hpp"
@@ -23,50 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// "session10" after "session2": digit runs compare as numbers.
-bool natural_less(const std::string& a, const std::string& b) {
-  std::size_t i = 0, j = 0;
-  while (i < a.size() && j < b.size()) {
-    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
-      std::size_t i2 = i, j2 = j;
-      while (i2 < a.size() && std::isdigit(static_cast<unsigned char>(a[i2]))) ++i2;
-      while (j2 < b.size() && std::isdigit(static_cast<unsigned char>(b[j2]))) ++j2;
-      std::string na = a.substr(i, i2 - i), nb = b.substr(j, j2 - j);
-      na.erase(0, std::min(na.find_first_not_of('0'), na.size()));
-      nb.erase(0, std::min(nb.find_first_not_of('0'), nb.size()));
-      if (na.size() != nb.size()) return na.size() < nb.size();
-      if (na != nb) return na < nb;
-      i = i2;
-      j = j2;
-    } else {
-      if (a[i] != b[j]) return a[i] < b[j];
-      ++i;
-      ++j;
-    }
-  }
-  return a.size() - i < b.size() - j;
-}
-
-/// Files as given, folders expanded to their *.h5 files (natural order).
 std::vector<fs::path> expand(const std::vector<std::string>& items, const std::string& option) {
-  std::vector<fs::path> out;
-  for (const auto& item : items) {
-    const fs::path p(item);
-    std::error_code ec;
-    if (fs::is_directory(p, ec)) {
-      std::vector<fs::path> found;
-      for (const auto& e : fs::directory_iterator(p))
-        if (e.is_regular_file() && (e.path().extension() == ".h5" || e.path().extension() == ".hdf5")) found.push_back(e.path());
-      if (found.empty()) throw InputError(option + " " + item + ": the folder holds no .h5 recordings");
-      std::sort(found.begin(), found.end(), [](const fs::path& a, const fs::path& b) { return natural_less(a.string(), b.string()); });
-      out.insert(out.end(), found.begin(), found.end());
-    } else if (fs::exists(p, ec)) {
-      out.push_back(p);
-    } else {
-      throw InputError(option + " " + item + ": no such file or folder");
-    }
-  }
-  return out;
+  return expand_inputs(items, {".h5", ".hdf5"}, ".h5 recordings", option);
 }
 
 train::RecordingSet read_set(const std::vector<fs::path>& files) {
@@ -207,7 +166,7 @@ int run_train(int argc, char** argv) {
       .option("test", "FILES", "explicit test recordings (metrics)")
       .option("imu-csv", "FILES_OR_DIRS", "train only the stationarity MLP on IMU CSV trials (midhmi pose format)")
       .option("label-column", "NAME", "with --imu-csv: the 0/1 stationarity column", "stationary")
-      .option("half", "all|odd|even", "with --imu-csv: every trial, or every other one in name order (odd: 1st, 3rd, ...)", "all")
+      .option("half", "all|odd|even", "with --imu-csv: every trial, or every other one in natural name order (odd: 1st, 3rd, ...)", "all")
       .required("out", "MODEL.safetensors", "the model file to write")
       .option("metrics", "METRICS.json", "test (or validation) metrics: gesture CA, confusion, force R2, stationarity accuracy")
       .option("fusion", "dual|data|feature|emg_only", "ADF-Net's fusion of sEMG and wrist orientation", "dual")

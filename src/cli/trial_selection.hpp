@@ -1,6 +1,6 @@
 #pragma once
 // Which IMU CSV trials a command uses: files as given, folders expanded to
-// their *.csv files in name order, optionally every other one (`--half`),
+// their *.csv files in natural order, optionally every other one (`--half`),
 // so that a model trained on one half is evaluated on the other.
 #include <filesystem>
 #include <memory>
@@ -11,7 +11,7 @@
 
 namespace midhmi::cli {
 
-/// half: "all", "odd" (the 1st, 3rd, ... in name order) or "even" (2nd, 4th, ...).
+/// half: "all", "odd" (the 1st, 3rd, ... in that order) or "even" (2nd, 4th, ...).
 std::vector<std::filesystem::path> select_trials(const std::vector<std::string>& files_or_folders, const std::string& half,
                                                  const std::string& option);
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/natural_order.hpp"
 #include "midhmi/core/version.hpp"
 #include "midhmi/nn/train/export.hpp"
 #include "midhmi/nn/train/rng.hpp"
@@ -135,29 +136,6 @@ json force_metrics(nn::train::McfNetTrain<float>& net, const Dataset& d, const s
   if (tgt.size() < 2) return {{"windows", tgt.size()}};
   const Eigen::Map<const Eigen::VectorXd> y(tgt.data(), Eigen::Index(tgt.size())), p(est.data(), Eigen::Index(est.size()));
   return {{"R2", signal::r2(y, p)}, {"RMSE_N", signal::rmse(y, p)}, {"windows", tgt.size()}};
-}
-
-// "session2" before "session10": digit runs compare as numbers.
-bool natural_less(const std::string& a, const std::string& b) {
-  std::size_t i = 0, j = 0;
-  while (i < a.size() && j < b.size()) {
-    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
-      std::size_t ie = i, je = j;
-      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
-      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
-      const std::string x = a.substr(i, ie - i), y = b.substr(j, je - j);
-      const std::string xs = x.substr(std::min(x.find_first_not_of('0'), x.size())), ys = y.substr(std::min(y.find_first_not_of('0'), y.size()));
-      if (xs.size() != ys.size()) return xs.size() < ys.size();
-      if (xs != ys) return xs < ys;
-      i = ie;
-      j = je;
-    } else {
-      if (a[i] != b[j]) return a[i] < b[j];
-      ++i;
-      ++j;
-    }
-  }
-  return a.size() - i < b.size() - j;
 }
 
 }  // namespace
