@@ -11,6 +11,7 @@
 #include "args.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "sim_options.hpp"
 #include "midhmi/calib/calibration.hpp"
 #include "midhmi/decoder/recording_player.hpp"
 #include "midhmi/eval/decode_metrics.hpp"
@@ -30,20 +31,27 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, std::size_t(p * double(v.size())))];
 }
 
-void append(report::DecodedSession& s, const DecoderOutput& o) {
-  s.t.push_back(o.t);
-  s.window.push_back(o.window);
-  s.valid.push_back(o.valid);
-  s.pose_valid.push_back(o.pose_valid);
-  s.predicted.push_back(o.predicted);
-  s.gesture.push_back(o.gesture);
-  s.force_estimate.push_back(o.force_estimate);
-  s.grip_force.push_back(o.grip_force);
-  const Eigen::Index n = s.hand_position.rows();
-  s.hand_position.conservativeResize(n + 1, 3);
-  s.hand_orientation.conservativeResize(n + 1, 4);
-  s.hand_position.row(n) = o.hand_position.transpose();
-  s.hand_orientation.row(n) << o.hand_orientation.w(), o.hand_orientation.x(), o.hand_orientation.y(), o.hand_orientation.z();
+// The report's table of a decoding, from what the metrics kept of it.
+report::DecodedSession decoded_session(const std::vector<std::string>& classes, const std::vector<eval::DecodedWindow>& kept) {
+  report::DecodedSession s;
+  s.source = "demo";
+  s.classes = classes;
+  s.hand_position.resize(Eigen::Index(kept.size()), 3);
+  s.hand_orientation.resize(Eigen::Index(kept.size()), 4);
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const eval::DecodedWindow& w = kept[i];
+    s.t.push_back(w.t);
+    s.window.push_back(w.window);
+    s.valid.push_back(w.valid);
+    s.pose_valid.push_back(w.pose_valid);
+    s.predicted.push_back(w.predicted);
+    s.gesture.push_back(w.gesture);
+    s.force_estimate.push_back(w.force_estimate);
+    s.grip_force.push_back(w.grip_force);
+    s.hand_position.row(Eigen::Index(i)) = w.position.transpose();
+    s.hand_orientation.row(Eigen::Index(i)) << w.orientation.w(), w.orientation.x(), w.orientation.y(), w.orientation.z();
+  }
+  return s;
 }
 
 calib::OrientationSeries series(const std::vector<double>& t, const io::Rows<double>& q, double until_s) {
@@ -127,14 +135,7 @@ int run_demo(int argc, char** argv) {
   add_decoder_options(args);
   if (!args.parse(argc, argv, std::cout)) return 0;
 
-  sim::SimulationOptions so;
-  so.device = sim::profile_by_name(args.get_choice("profile", {"midhmi", "myo"}));
-  so.seed = std::uint64_t(args.get_int("seed"));
-  so.plan.grasp_s = args.get_double("grasp-s");
-  so.plan.rest_s = args.get_double("rest-s");
-  so.plan.repetitions = int(args.get_int("repetitions"));
-  if (!(so.plan.grasp_s >= 2.0) || !(so.plan.rest_s >= 0.5) || so.plan.repetitions < 1)
-    throw UsageError("--grasp-s must be at least 2 s, --rest-s at least 0.5 s, --repetitions at least 1");
+  const sim::SimulationOptions so = simulation_options(args);
   const int subject_id = int(args.get_int("subject"));
   std::cerr << "midhmi demo: simulating subject " << subject_id << " (seed " << so.seed << ")\n";
   const io::Recording r = sim::simulate_session(so, sim::study_subject(so.seed, subject_id), 1);
@@ -158,9 +159,6 @@ int run_demo(int argc, char** argv) {
   const double session_s = r.emg->t.back() - r.emg->t.front() + 1 / r.emg->rate_hz;
   std::cerr << "midhmi demo: decoding " << num(session_s, "%.0f") << " s with " << model.string() << "\n";
 
-  report::DecodedSession decoded;
-  decoded.source = "demo";
-  decoded.classes = d.class_names();
   std::vector<eval::DecodedWindow> kept;
   std::vector<double> cost_us;
   Clock::time_point resumed = Clock::now();
@@ -170,7 +168,6 @@ int run_demo(int argc, char** argv) {
         // The decoder's work since the last output: the pushes of this window step.
         const auto now = Clock::now();
         if (o.window >= 0) cost_us.push_back(std::chrono::duration<double, std::micro>(now - resumed).count());
-        append(decoded, o);
         kept.push_back(eval::DecodedWindow::of(o));
         resumed = Clock::now();
       },
@@ -197,7 +194,7 @@ int run_demo(int argc, char** argv) {
   ro.title = "midhmi demo: simulated subject " + r.subject;
   ro.recording_name = "simulated session of subject " + r.subject;
   ro.window_length_s = w.length / w.rate_hz;
-  const std::string page = report::build_report(r, decoded, metrics, ro);
+  const std::string page = report::build_report(r, decoded_session(d.class_names(), kept), metrics, ro);
   const std::filesystem::path out_dir = args.get("out");
   std::filesystem::create_directories(out_dir);
   OutputFile out((out_dir / "index.html").string());

@@ -4,6 +4,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "sim_options.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi/sim/session_simulator.hpp"
 
@@ -25,15 +26,8 @@ int run_simulate(int argc, char** argv) {
       .flag("fixed-wrist", "keep the wrist neutral (no pronation or flexion while grasping)")
       .flag("quiet", "no progress line per session");
   if (!args.parse(argc, argv, std::cout)) return 0;
-  sim::SimulationOptions o;
-  o.device = sim::profile_by_name(args.get_choice("profile", {"midhmi", "myo"}));
-  o.seed = std::uint64_t(args.get_int("seed"));
-  o.plan.grasp_s = args.get_double("grasp-s");
-  o.plan.rest_s = args.get_double("rest-s");
-  o.plan.repetitions = int(args.get_int("repetitions"));
+  sim::SimulationOptions o = simulation_options(args);
   o.plan.free_wrist = !args.has("fixed-wrist");
-  if (!(o.plan.grasp_s >= 2.0)) throw UsageError("--grasp-s must be at least 2 s");
-  if (!(o.plan.rest_s >= 0.5)) throw UsageError("--rest-s must be at least 0.5 s");
   const long subjects = args.get_int("subjects"), sessions = args.get_int("sessions"), first = args.get_int("first-subject");
   if (subjects < 1 || sessions < 1) throw UsageError("--subjects and --sessions must be at least 1");
   const std::filesystem::path out = args.get("out");
