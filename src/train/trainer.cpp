@@ -78,6 +78,18 @@ class Optimiser {
   std::vector<std::pair<float*, Eigen::Index>> grads_;
 };
 
+// Model selection: an epoch whose validation score beats the best so far
+// (the first always does) becomes the best one, and its state is kept.
+bool select_best(NetworkReport& rep, Snapshot& best, const StateDict<float>& state, int epoch, double val_metric) {
+  const bool improved = rep.best_epoch < 0 || val_metric > rep.best_val_metric;
+  if (improved) {
+    rep.best_epoch = epoch;
+    rep.best_val_metric = val_metric;
+    best.take(state);
+  }
+  return improved;
+}
+
 struct EarlyStop {
   int patience;
   int since_best = 0;
@@ -215,12 +227,7 @@ NetworkReport train_adf(nn::train::AdfNetTrain<float>& net, const Dataset& d, co
       });
     }
     const double val_ca = accuracy(val, predict_adf(net, val, d.samples));
-    const bool improved = rep.best_epoch < 0 || val_ca > rep.best_val_metric;
-    if (improved) {
-      rep.best_epoch = epoch;
-      rep.best_val_metric = val_ca;
-      best.take(state);
-    }
+    const bool improved = select_best(rep, best, state, epoch, val_ca);
     const double s = seconds_since(t_epoch);
     report(progress,
            {"adf", epoch + 1, o.optimiser.epochs, loss_sum / double(train.size()), double(right) / double(train.size()), val_ca,
@@ -375,12 +382,7 @@ NetworkReport train_mcf(nn::train::McfNetTrain<float>& net, const Dataset& d, in
     }
     predict_mcf(net, val, d.samples, est, tgt);
     const double val_r2 = r2_of(tgt, est);
-    const bool improved = rep.best_epoch < 0 || val_r2 > rep.best_val_metric;
-    if (improved) {
-      rep.best_epoch = epoch;
-      rep.best_val_metric = val_r2;
-      best.take(state);
-    }
+    const bool improved = select_best(rep, best, state, epoch, val_r2);
     const double s = seconds_since(t_epoch);
     report(progress,
            {name, epoch + 1, o.optimiser.epochs, loss_sum / double(std::max(1L, windows_seen)), r2_of(train_tgt, train_est), val_r2,
@@ -527,12 +529,7 @@ NetworkReport train_mlp(nn::train::StationarityMlpTrain<float>& net, const Stati
       opt.step();
     }
     const double val_ca = mlp_accuracy(net, val);
-    const bool improved = rep.best_epoch < 0 || val_ca > rep.best_val_metric;
-    if (improved) {
-      rep.best_epoch = epoch;
-      rep.best_val_metric = val_ca;
-      best.take(state);
-    }
+    const bool improved = select_best(rep, best, state, epoch, val_ca);
     const double s = seconds_since(t_epoch);
     report(progress,
            {"zupt", epoch + 1, o.optimiser.epochs, loss_sum / double(order.size()), double(right) / double(order.size()), val_ca,
