@@ -46,8 +46,8 @@ struct ModelMetadata;
 
 struct DecoderOptions {
   int debounce_windows = 3;                       ///< the paper's 3 consecutive windows
-  decoder::ForcePolicy force_policy = decoder::ForcePolicy::latch;
-  int latch_windows = 3;                          ///< windows averaged before the force is held
+  /// What the grip command does with MCF-Net's estimates (decoder/force_policy.hpp).
+  decoder::ForcePolicyParams force = {.policy = decoder::ForcePolicy::latch};
   double watchdog_s = 0.1;                        ///< a needed stream silent longer than this: hold
   double max_gap_s = 0.05;                        ///< longer gaps invalidate the samples they cover
   double max_speed_m_s = 1.0;                     ///< per-step translation limit of the command
@@ -63,6 +63,11 @@ struct DecoderOptions {
   GravityMode hand_gravity = GravityMode::included;
   /// Attitude from the hand IMU's own quaternion (when pushed) or the attitude filter.
   AttitudeSource hand_attitude = AttitudeSource::imu_quaternion;
+  /// The session has a hand pose (a hand IMU). Without one (an armband
+  /// alone, a prosthesis-like set-up), the outputs carry gesture and grip
+  /// only: no pose, no position target, and their validity does not wait
+  /// for a pose (no `no_pose` flag).
+  bool hand_pose = true;
   // Sample limits: beyond them a sample is rejected (never propagated).
   double max_abs_emg = 1e5;          ///< in the recording's units (uV)
   double max_acc_m_s2 = 200.0;
@@ -110,8 +115,16 @@ struct DecoderOutput {
   Eigen::VectorXf probabilities;   ///< softmax of ADF-Net's logits, one per class
   int predicted = -1;              ///< arg-max of this window
   int gesture = 0;                 ///< after the debounce: an index into Decoder::class_names()
+  /// The networks ran on this window's inputs: `probabilities`, `predicted`
+  /// and `force_estimate` are this window's (false for a window with a gap,
+  /// and for a hold). The gesture and grip parts of the command are good
+  /// whenever this is, whatever the pose.
+  bool gesture_valid = false;
   double force_estimate = 0;       ///< MCF-Net's estimate this window (N)
   double grip_force = 0;           ///< the force command after the policy (N)
+  /// The session has a hand pose (DecoderOptions::hand_pose): without one,
+  /// the pose and position fields below are absent (zero) and mean nothing.
+  bool has_pose = true;
   bool pose_valid = false;
   Eigen::Vector3d hand_position = Eigen::Vector3d::Zero();  ///< p_hat(t), world
   Quatd hand_orientation;                                   ///< W_q_H(t)

@@ -19,7 +19,7 @@ namespace midhmi::cli {
 DecoderOptions decoder_options(const Args& args) {
   DecoderOptions o;
   o.debounce_windows = int(args.get_int("debounce"));
-  o.force_policy = decoder::parse_force_policy(args.get_choice("force-policy", {"latch", "continuous"}));
+  o.force.policy = decoder::parse_force_policy(args.get_choice("force-policy", {"latch", "settled", "continuous", "smoothed"}));
   o.pose_estimator = parse_estimator_kind(args.get_choice("estimator", {"soft-zupt", "ekf"}));
   if (const std::string detector = args.get_choice("detector", {"auto", "mlp", "shoe", "ared", "mav"}); detector != "auto")
     o.pose_detector = parse_detector_kind(detector);
@@ -31,7 +31,10 @@ DecoderOptions decoder_options(const Args& args) {
 
 void add_decoder_options(Args& args) {
   args.option("debounce", "N", "windows of the same prediction before a gesture changes", "3")
-      .option("force-policy", "latch|continuous", "hold the force estimated after a transition, or follow it", "latch")
+      .option("force-policy", "latch|settled|continuous|smoothed",
+              "the grip command: the paper's latch (the first windows' mean, held), the settled estimate held, every estimate, or "
+              "their moving average (docs/decoder.md)",
+              "latch")
       .option("estimator", "soft-zupt|ekf", "hand position estimator", "soft-zupt")
       .option("detector", "auto|mlp|shoe|ared|mav", "stationarity detector (auto: the model's MLP if it has one)", "auto")
       .option("watchdog", "SECONDS", "a needed stream silent longer than this makes the command hold", "0.1")
@@ -57,7 +60,9 @@ int run_decode(int argc, char** argv) {
   const io::Recording r = io::read_recording(recording_path);
   const auto model_path = args.get_optional("model") ? std::filesystem::path(args.get("model"))
                                                      : models::default_model_for(r.emg ? r.emg->channels() : 0);
-  Decoder d = Decoder::from_file(model_path, decoder_options(args));
+  DecoderOptions options = decoder_options(args);
+  options.hand_pose = r.imu_hand && r.imu_hand->size() > 0;  // a recording without a hand IMU: gesture and grip only
+  Decoder d = Decoder::from_file(model_path, options);
   const std::vector<std::string> header = decoder::output_columns(d.class_names());
   OutputFile out(args.get("out"));
   io::CsvWriter csv(out.stream(), header);

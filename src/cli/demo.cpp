@@ -34,6 +34,7 @@ report::DecodedSession decoded_session(const std::vector<std::string>& classes, 
   s.classes = classes;
   s.hand_position.resize(Eigen::Index(kept.size()), 3);
   s.hand_orientation.resize(Eigen::Index(kept.size()), 4);
+  s.robot_position.resize(Eigen::Index(kept.size()), 3);
   for (std::size_t i = 0; i < kept.size(); ++i) {
     const eval::DecodedWindow& w = kept[i];
     s.t.push_back(w.t);
@@ -45,6 +46,7 @@ report::DecodedSession decoded_session(const std::vector<std::string>& classes, 
     s.force_estimate.push_back(w.force_estimate);
     s.grip_force.push_back(w.grip_force);
     s.hand_position.row(Eigen::Index(i)) = w.position.transpose();
+    s.robot_position.row(Eigen::Index(i)) = w.target.transpose();
     s.hand_orientation.row(Eigen::Index(i)) << w.orientation.w(), w.orientation.x(), w.orientation.y(), w.orientation.z();
   }
   return s;
@@ -120,14 +122,11 @@ int run_demo(int argc, char** argv) {
             "Simulates a session of a new subject, decodes it with the default model through the live Decoder (sample "
             "by sample), prints the results and writes the report page.");
   args.option("model", "M.safetensors", "the model (default: the shipped default model of the profile)")
-      .option("profile", "midhmi|myo", "64-channel 2 kHz armband, or an 8-channel 200 Hz MYO", "midhmi")
       .option("out", "DIR", "where the report goes (DIR/index.html)", "demo-report")
-      .option("subject", "ID", "the simulated subject (the default models saw subjects 1-4)", "9")
-      .option("seed", "N", "the simulation seed (the default models used 101 and 102)", "909")
-      .option("grasp-s", "SECONDS", "how long each grasp is held", "10")
-      .option("rest-s", "SECONDS", "rest before each grasp", "3")
-      .option("repetitions", "N", "how often each grasp appears", "2")
-      .option("save-recording", "R.h5", "also write the simulated session (e.g. for midhmi decode or report)");
+      .option("subject", "ID", "the simulated subject (the default models saw subjects 1-4)", "9");
+  add_simulation_options(args, {.seed = "909", .grasp_s = "10", .rest_s = "3", .repetitions = "2",
+                                .seed_help = "the simulation seed (the default models used 101 and 102)"});
+  args.option("save-recording", "R.h5", "also write the simulated session (e.g. for midhmi decode or report)");
   add_decoder_options(args);
   if (!args.parse(argc, argv, std::cout)) return 0;
 

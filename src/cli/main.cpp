@@ -31,6 +31,7 @@ const std::vector<Command>& commands() {
       {"eval-baselines", "classical sEMG baselines on the Myo Armband Dataset", midhmi::cli::run_eval_baselines},
       {"eval-ablation", "ADF-Net fusions and MCF-Net inputs, with and without attention, per subject", midhmi::cli::run_eval_ablation},
       {"eval-pose", "evaluate the pose pipelines on trials with reference positions", midhmi::cli::run_eval_pose},
+      {"eval-online", "what reaches the robot, over simulated people a model never saw", midhmi::cli::run_eval_online},
       {"probe", "decode a raw byte capture (LP-BUS, MYO, armband stream) to CSV", midhmi::cli::run_probe},
       {"train", "train ADF-Net, the MCF-Nets and the stationarity MLP on recordings", midhmi::cli::run_train},
       {"replay", "stream a recording over TCP/UDP as the devices would", midhmi::cli::run_replay},

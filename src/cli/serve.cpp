@@ -37,7 +37,7 @@ int run_serve(int argc, char** argv) {
             "a JSON line to --commands and/or as ROS 2 topics (--ros2).");
   args.required("model", "M.safetensors", "the model file")
       .required("emg", "URL", "the sEMG stream (armband protocol): tcp://, tcp-listen://, udp://, serial://, file://")
-      .required("hand-imu", "URL", "the hand IMU (LP-BUS)")
+      .option("hand-imu", "URL", "the hand IMU (LP-BUS); without it the commands carry gesture and grip only, no pose or target")
       .option("forearm-imu", "URL", "the forearm IMU (LP-BUS); the models that read the wrist need it")
       .option("commands", "URL", "where the JSON lines go: tcp://, tcp-listen:// (clients connect), udp://, file://")
       .flag("ros2", "also (or instead) publish the commands as ROS 2 topics over Cyclone DDS, and read robot_pose (docs/ros2.md)")
@@ -69,6 +69,7 @@ int run_serve(int argc, char** argv) {
   if (!args.parse(argc, argv, std::cout)) return 0;
 
   DecoderOptions options = decoder_options(args);
+  options.hand_pose = args.get_optional("hand-imu").has_value();
   online::RunLimits limits;
   limits.duration_s = args.get_double("duration");
   limits.idle_exit_s = args.get_double("idle-exit");
@@ -130,7 +131,7 @@ int run_serve(int argc, char** argv) {
     session.add_stream(role, url, c);
   };
   add(online::StreamRole::emg, args.get("emg"), "emg");
-  add(online::StreamRole::hand, args.get("hand-imu"), "hand-imu");
+  if (auto h = args.get_optional("hand-imu")) add(online::StreamRole::hand, *h, "hand-imu");
   if (auto f = args.get_optional("forearm-imu")) add(online::StreamRole::forearm, *f, "forearm-imu");
   if (!plain.empty() || (sink && !commands_key)) {  // once, at the start
     std::string names;

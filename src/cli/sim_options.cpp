@@ -4,6 +4,14 @@
 
 namespace midhmi::cli {
 
+void add_simulation_options(Args& args, const SimulationDefaults& d) {
+  args.option("seed", "N", d.seed_help, d.seed)
+      .option("profile", "midhmi|myo", "64-channel 2 kHz armband, or an 8-channel 200 Hz MYO", "midhmi")
+      .option("grasp-s", "SECONDS", "how long each grasp is held (the paper: 15)", d.grasp_s)
+      .option("rest-s", "SECONDS", "rest before each grasp", d.rest_s)
+      .option("repetitions", "N", "how often each grasp appears per session", d.repetitions);
+}
+
 sim::SimulationOptions simulation_options(const Args& args) {
   sim::SimulationOptions o;
   o.device = sim::profile_by_name(args.get_choice("profile", {"midhmi", "myo"}));

@@ -17,13 +17,9 @@ int run_simulate(int argc, char** argv) {
   args.required("out", "DIR", "output folder (created)")
       .option("subjects", "N", "number of subjects", "2")
       .option("sessions", "N", "sessions per subject", "5")
-      .option("first-subject", "ID", "id of the first subject (subjects differ by id)", "1")
-      .option("seed", "N", "the same seed gives byte-identical files", "7")
-      .option("profile", "midhmi|myo", "64-channel 2 kHz armband, or an 8-channel 200 Hz MYO", "midhmi")
-      .option("grasp-s", "SECONDS", "how long each grasp is held (the paper: 15)", "15")
-      .option("rest-s", "SECONDS", "rest before each grasp", "3")
-      .option("repetitions", "N", "how often each grasp appears per session", "1")
-      .flag("fixed-wrist", "keep the wrist neutral (no pronation or flexion while grasping)")
+      .option("first-subject", "ID", "id of the first subject (subjects differ by id)", "1");
+  add_simulation_options(args, {});
+  args.flag("fixed-wrist", "keep the wrist neutral (no pronation or flexion while grasping)")
       .flag("quiet", "no progress line per session");
   if (!args.parse(argc, argv, std::cout)) return 0;
   sim::SimulationOptions o = simulation_options(args);

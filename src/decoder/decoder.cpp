@@ -87,7 +87,7 @@ struct Decoder::Impl {
   nn::Mat<float> emg_window, wrist_window;
   nn::Vec<float> logits;
   decoder::Debouncer debounce;
-  decoder::ForceLatch latch;
+  decoder::ForceCommand latch;
   double force_estimate = 0;
 
   // Pose and command.
@@ -106,7 +106,7 @@ struct Decoder::Impl {
   double newest_t = -1e300;
 
   Impl(models::Model<float> m, const DecoderOptions& opt)
-      : model(std::move(m)), o(opt), debounce(opt.debounce_windows), latch(opt.force_policy, opt.latch_windows) {
+      : model(std::move(m)), o(opt), debounce(opt.debounce_windows), latch(opt.force) {
     adf = model.adf();
     if (!adf) throw ConfigError(model.source() + ": the decoder needs a gesture network ('adf')");
     const auto& meta = model.metadata();
@@ -179,12 +179,15 @@ struct Decoder::Impl {
     out.flags = 0;
     if (!valid) {
       out.flags |= kGapInWindow;
-      if (newest_t - last_hand_t > o.watchdog_s) out.flags |= kHandImuSilent;
-      if (newest_t - last_fore_t > o.watchdog_s) out.flags |= kForearmImuSilent;
+      // Only a stream this session reads can be silent: an armband-only
+      // session (sEMG model, no hand pose) has no IMU to wait for.
+      if (o.hand_pose && newest_t - last_hand_t > o.watchdog_s) out.flags |= kHandImuSilent;
+      if (need_wrist && newest_t - last_fore_t > o.watchdog_s) out.flags |= kForearmImuSilent;
       ++stats.invalid_windows;
     }
     // Gesture: run the network even on an invalid window? No: its inputs
     // are not trusted, so the decision and the state stay as they were.
+    out.gesture_valid = valid;
     if (valid) {
       adf->forward(emg_window, wrist_window, logits);
       const float m = logits.maxCoeff();
@@ -219,6 +222,17 @@ struct Decoder::Impl {
   }
 
   void fill_command(DecoderOutput& out, double t) noexcept {
+    out.has_pose = o.hand_pose;
+    if (!o.hand_pose) {  // gesture and grip only: nothing to hold or move
+      out.pose_valid = false;
+      out.hand_position.setZero();
+      out.hand_orientation = Quatd();
+      out.delta_p.setZero();
+      out.robot_position = robot_p;
+      out.robot_orientation = robot_q;
+      last_output_t = t;
+      return;
+    }
     const bool pose_fresh = last_pose.valid && t - last_pose.t <= o.watchdog_s;
     out.pose_valid = pose_fresh;
     if (!pose_fresh) out.flags |= kNoPose | (newest_t - last_hand_t > o.watchdog_s ? kHandImuSilent : 0u);
@@ -263,6 +277,7 @@ struct Decoder::Impl {
     out.probabilities.setConstant(0.0f);
     out.predicted = -1;
     out.gesture = debounce.current();
+    out.gesture_valid = false;
     out.force_estimate = force_estimate;
     out.grip_force = last_grip;
     fill_command(out, now);
@@ -275,7 +290,7 @@ struct Decoder::Impl {
     next_window_end = length;
     last_emg_t = last_hand_t = last_fore_t = -1e300;
     debounce = decoder::Debouncer(o.debounce_windows);
-    latch = decoder::ForceLatch(o.force_policy, o.latch_windows);
+    latch = decoder::ForceCommand(o.force);
     for (models::McfNet<float>* net : mcf_by_class)
       if (net) net->reset_state();
     force_estimate = 0;

@@ -39,8 +39,21 @@ ForceFit fit(const std::vector<double>& truth, const std::vector<double>& est) {
 }  // namespace
 
 DecodedWindow DecodedWindow::of(const DecoderOutput& o) {
-  return {o.t, o.window, o.valid, o.predicted, o.gesture, o.force_estimate, o.grip_force, o.pose_valid, o.hand_position,
-          o.hand_orientation};
+  DecodedWindow w;
+  w.t = o.t;
+  w.window = o.window;
+  w.valid = o.valid;
+  w.gesture_valid = o.gesture_valid;
+  w.predicted = o.predicted;
+  w.gesture = o.gesture;
+  w.force_estimate = o.force_estimate;
+  w.grip_force = o.grip_force;
+  w.has_pose = o.has_pose;
+  w.pose_valid = o.pose_valid;
+  w.position = o.hand_position;
+  w.orientation = o.hand_orientation;
+  w.target = o.robot_position;
+  return w;
 }
 
 DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWindow>& decoded,
@@ -64,13 +77,17 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
     return g < 0 ? -1 : to_class[std::size_t(g)];
   };
   long right_raw = 0, right_deb = 0;
-  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> force;
-  std::vector<double> all_truth, all_est;
+  struct Series {
+    std::vector<double> truth, estimate, command;
+  };
+  std::map<std::string, Series> force;
+  Series all, session;
   for (const auto& w : decoded) {
     if (w.window < 0) continue;
     ++m.windows;
-    if (!w.valid) continue;
-    ++m.valid_windows;
+    m.valid_windows += w.valid;
+    if (!w.gesture_valid) continue;
+    ++m.gesture_windows;
     const double centre = w.t - window_length_s / 2;
     const int g = truth_at(centre);
     if (g < 0) continue;
@@ -79,20 +96,28 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
     right_deb += w.gesture == g;
     ++m.confusion[std::size_t(g)][std::size_t(w.gesture)];
     double f = 0;
+    if (!r.force || !interpolate(r.force->t, r.force->value, centre, f)) continue;
+    session.truth.push_back(f);
+    session.command.push_back(w.grip_force);
     // Force of a grasp, where the decoder also decided that grasp (it estimates that grasp's force).
-    if (r.force && g > 0 && w.gesture == g && interpolate(r.force->t, r.force->value, centre, f)) {
-      force[classes[std::size_t(g)]].first.push_back(f);
-      force[classes[std::size_t(g)]].second.push_back(w.force_estimate);
-      all_truth.push_back(f);
-      all_est.push_back(w.force_estimate);
+    if (is_rest_name(classes[std::size_t(g)]) || w.gesture != g) continue;
+    for (Series* x : {&force[classes[std::size_t(g)]], &all}) {
+      x->truth.push_back(f);
+      x->estimate.push_back(w.force_estimate);
+      x->command.push_back(w.grip_force);
     }
   }
   if (m.labelled_windows) {
     m.ca_raw = double(right_raw) / double(m.labelled_windows);
     m.ca_debounced = double(right_deb) / double(m.labelled_windows);
   }
-  for (const auto& [name, v] : force) m.force[name] = fit(v.first, v.second);
-  m.force_all = fit(all_truth, all_est);
+  for (const auto& [name, v] : force) {
+    m.force[name] = fit(v.truth, v.estimate);
+    m.grip[name] = fit(v.truth, v.command);
+  }
+  m.force_all = fit(all.truth, all.estimate);
+  m.grip_all = fit(all.truth, all.command);
+  m.grip_session = fit(session.truth, session.command);
 
   // Transition delays: from each label onset to the debounced gesture's first change to it.
   std::vector<double> delays;
@@ -146,6 +171,49 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
     }
   }
 
+  // Smoothness while a grasp is held: the windows from onset + grasp_onset_s
+  // to the release (less the tolerance) in which the decoder holds that
+  // grasp, in runs of consecutive windows.
+  if (r.labels) {
+    long changes = 0, jerk_n = 0, target_jerk_n = 0;
+    double jerk_sq = 0, target_jerk_sq = 0;
+    for (std::size_t i = 0; i < r.labels->size(); ++i) {
+      const int g = to_class[std::size_t(r.labels->gesture[i])];
+      if (g < 0 || is_rest_name(classes[std::size_t(g)])) continue;
+      const double from = r.labels->t_start[i] + grasp_onset_s, to = r.labels->t_end[i] - grasp_release_tolerance_s;
+      std::vector<const DecodedWindow*> run;
+      const auto close_run = [&] {
+        for (std::size_t k = 1; k < run.size(); ++k) {
+          changes += std::abs(run[k]->grip_force - run[k - 1]->grip_force) > 0.01;
+          m.held_s += run[k]->t - run[k - 1]->t;
+        }
+        for (std::size_t k = 3; k < run.size(); ++k) {
+          const double dt = (run[k]->t - run[k - 3]->t) / 3;
+          if (!(dt > 0)) continue;
+          const double j = (run[k]->grip_force - 3 * run[k - 1]->grip_force + 3 * run[k - 2]->grip_force - run[k - 3]->grip_force) /
+                           (dt * dt * dt);
+          jerk_sq += j * j;
+          ++jerk_n;
+          if (run[k]->has_pose && run[k - 3]->pose_valid) {
+            const Eigen::Vector3d tj = (run[k]->target - 3 * run[k - 1]->target + 3 * run[k - 2]->target - run[k - 3]->target) / (dt * dt * dt);
+            target_jerk_sq += tj.squaredNorm();
+            ++target_jerk_n;
+          }
+        }
+        run.clear();
+      };
+      for (const auto& w : decoded) {
+        if (w.window < 0 || w.t < from || w.t > to) continue;
+        if (w.gesture == g && w.gesture_valid) run.push_back(&w);
+        else close_run();
+      }
+      close_run();
+    }
+    if (m.held_s > 0) m.grip_changes_per_s = double(changes) / m.held_s;
+    if (jerk_n) m.grip_jerk_rms = std::sqrt(jerk_sq / double(jerk_n));
+    if (target_jerk_n) m.target_jerk_rms = std::sqrt(target_jerk_sq / double(target_jerk_n));
+  }
+
   // Pose against motion capture: displacements from the first valid output.
   if (r.mocap && r.mocap->size() > 1) {
     std::vector<double> mt = r.mocap->t, px, py, pz;
@@ -155,8 +223,8 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
       pz.push_back(r.mocap->position(i, 2));
     }
     bool have_start = false;
-    Eigen::Vector3d est0, mocap0, last_error = Eigen::Vector3d::Zero();
-    double t0 = 0, t_last = 0, sum_sq = 0;
+    Eigen::Vector3d est0, target0, mocap0, last_error = Eigen::Vector3d::Zero(), last_target_error = Eigen::Vector3d::Zero();
+    double t0 = 0, t_last = 0, sum_sq = 0, target_sum_sq = 0;
     std::vector<double> angles;
     for (const auto& w : decoded) {
       if (!w.pose_valid) continue;
@@ -164,12 +232,15 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
       if (!interpolate(mt, px, w.t, mp.x()) || !interpolate(mt, py, w.t, mp.y()) || !interpolate(mt, pz, w.t, mp.z())) continue;
       if (!have_start) {
         est0 = w.position;
+        target0 = w.target;
         mocap0 = mp;
         t0 = w.t;
         have_start = true;
       }
       last_error = (w.position - est0) - (mp - mocap0);
       sum_sq += last_error.squaredNorm();
+      last_target_error = (w.target - target0) - (mp - mocap0);
+      target_sum_sq += last_target_error.squaredNorm();
       t_last = w.t;
       ++m.pose_samples;
       // Orientation: slerp of motion capture at t.
@@ -183,7 +254,11 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
     }
     if (m.pose_samples) {
       m.position_rmse_m = std::sqrt(sum_sq / double(m.pose_samples));
-      if (t_last > t0) m.position_drift_m_per_min = last_error.norm() / (t_last - t0) * 60.0;
+      m.target_rmse_m = std::sqrt(target_sum_sq / double(m.pose_samples));
+      if (t_last > t0) {
+        m.position_drift_m_per_min = last_error.norm() / (t_last - t0) * 60.0;
+        m.target_drift_m_per_min = last_target_error.norm() / (t_last - t0) * 60.0;
+      }
       for (double a : angles) m.orientation_error_deg += a / double(angles.size());
       std::sort(angles.begin(), angles.end());
       m.orientation_p95_deg = angles[std::min(angles.size() - 1, angles.size() * 95 / 100)];
@@ -193,30 +268,52 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
 }
 
 nlohmann::json DecodeMetrics::to_json() const {
-  nlohmann::json f = nlohmann::json::object();
-  for (const auto& [name, x] : force) f[name] = {{"windows", x.windows}, {"r2", x.r2}, {"rmse_n", x.rmse}};
+  const auto fit_json = [](const ForceFit& x) { return nlohmann::json{{"windows", x.windows}, {"R2", x.r2}, {"RMSE_N", x.rmse}}; };
+  nlohmann::json f = nlohmann::json::object(), c = nlohmann::json::object(), f_alias = nlohmann::json::object();
+  for (const auto& [name, x] : force) {
+    f[name] = fit_json(x);
+    f_alias[name] = {{"windows", x.windows}, {"r2", x.r2}, {"rmse_n", x.rmse}};
+  }
+  for (const auto& [name, x] : grip) c[name] = fit_json(x);
   nlohmann::json g = nlohmann::json::object();
   for (const auto& [name, x] : grasp_success) g[name] = {{"attempts", x.attempts}, {"successes", x.successes}};
-  return {{"windows", windows},
-          {"valid_windows", valid_windows},
-          {"labelled_windows", labelled_windows},
-          {"ca_raw", ca_raw},
-          {"ca_debounced", ca_debounced},
-          {"transitions", transitions},
-          {"missed_transitions", missed_transitions},
-          {"transition_delay_mean_s", mean_delay_s},
-          {"transition_delay_median_s", median_delay_s},
-          {"force", f},
-          {"grasp_success", g},
-          {"grasp_onset_s", grasp_onset_s},
-          {"force_all", {{"windows", force_all.windows}, {"r2", force_all.r2}, {"rmse_n", force_all.rmse}}},
-          {"pose_samples", pose_samples},
-          {"position_rmse_m", position_rmse_m},
-          {"position_drift_m_per_min", position_drift_m_per_min},
-          {"orientation_error_deg", orientation_error_deg},
-          {"orientation_p95_deg", orientation_p95_deg},
-          {"classes", classes},
-          {"confusion", confusion}};
+  nlohmann::json j = {{"windows", windows},
+                      {"valid_windows", valid_windows},
+                      {"gesture_windows", gesture_windows},
+                      {"labelled_windows", labelled_windows},
+                      {"CA", ca_debounced},
+                      {"CA_argmax", ca_raw},
+                      {"confusion_matrix", confusion},
+                      {"transitions", transitions},
+                      {"missed_transitions", missed_transitions},
+                      {"transition_delay_mean_s", mean_delay_s},
+                      {"transition_delay_median_s", median_delay_s},
+                      {"grasp_success", g},
+                      {"grasp_onset_s", grasp_onset_s},
+                      {"force_estimate", f},
+                      {"force_estimate_all", fit_json(force_all)},
+                      {"grip_command", c},
+                      {"grip_command_all", fit_json(grip_all)},
+                      {"grip_command_session", fit_json(grip_session)},
+                      {"held_s", held_s},
+                      {"grip_changes_per_s", grip_changes_per_s},
+                      {"grip_jerk_rms_n_s3", grip_jerk_rms},
+                      {"target_jerk_rms_m_s3", target_jerk_rms},
+                      {"pose_samples", pose_samples},
+                      {"position_rmse_m", position_rmse_m},
+                      {"position_drift_m_per_min", position_drift_m_per_min},
+                      {"target_rmse_m", target_rmse_m},
+                      {"target_drift_m_per_min", target_drift_m_per_min},
+                      {"orientation_error_deg", orientation_error_deg},
+                      {"orientation_p95_deg", orientation_p95_deg},
+                      {"classes", classes}};
+  // The names of 0.1, kept for this release.
+  j["ca_raw"] = ca_raw;
+  j["ca_debounced"] = ca_debounced;
+  j["confusion"] = confusion;
+  j["force"] = f_alias;
+  j["force_all"] = {{"windows", force_all.windows}, {"r2", force_all.r2}, {"rmse_n", force_all.rmse}};
+  return j;
 }
 
 }  // namespace midhmi::eval

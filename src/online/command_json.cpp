@@ -91,6 +91,8 @@ void format_command(std::string& s, const DecoderOutput& o, std::span<const std:
     });
     s += '"';
   }
+  key(s, "gesture_valid");
+  s += o.gesture_valid ? "true" : "false";
   key(s, "predicted");
   num(s, o.predicted);
   key(s, "gesture");
@@ -112,11 +114,18 @@ void format_command(std::string& s, const DecoderOutput& o, std::span<const std:
   num(s, o.grip_force);
   key(s, "pose_valid");
   s += o.pose_valid ? "true" : "false";
-  vec3(s, "hand_position", o.hand_position);
-  quat(s, "hand_orientation", o.hand_orientation);
-  vec3(s, "delta_p", o.delta_p);
-  vec3(s, "robot_position", o.robot_position);
-  quat(s, "robot_orientation", o.robot_orientation);
+  if (o.has_pose) {
+    vec3(s, "hand_position", o.hand_position);
+    quat(s, "hand_orientation", o.hand_orientation);
+    vec3(s, "delta_p", o.delta_p);
+    vec3(s, "robot_position", o.robot_position);
+    quat(s, "robot_orientation", o.robot_orientation);
+  } else {  // a session without a hand pose: no pose, no position target
+    for (const char* k : {"hand_position", "hand_orientation", "delta_p", "robot_position", "robot_orientation"}) {
+      key(s, k);
+      s += "null";
+    }
+  }
   key(s, "concealed");
   num(s, x.concealed);
   key(s, "latency_s");
@@ -202,6 +211,7 @@ Command parse_command(std::string_view line) {
     c.flags.push_back(f.get<std::string>());
   }
   c.reason = string_of(j, "reason");
+  c.gesture_valid = bool_of(j, "gesture_valid");
   c.predicted = int(integer_of(j, "predicted"));
   c.gesture = string_of(j, "gesture");
   c.gesture_index = int(integer_of(j, "gesture_index"));
@@ -214,11 +224,14 @@ Command parse_command(std::string_view line) {
   c.force_estimate = number_of(j, "force_estimate");
   c.grip_force = number_of(j, "grip_force");
   c.pose_valid = bool_of(j, "pose_valid");
-  c.hand_position = array_of<3>(j, "hand_position");
-  c.hand_orientation = quaternion_of(j, "hand_orientation");
-  c.delta_p = array_of<3>(j, "delta_p");
-  c.robot_position = array_of<3>(j, "robot_position");
-  c.robot_orientation = quaternion_of(j, "robot_orientation");
+  c.has_pose = !field(j, "robot_position").is_null();
+  if (c.has_pose) {
+    c.hand_position = array_of<3>(j, "hand_position");
+    c.hand_orientation = quaternion_of(j, "hand_orientation");
+    c.delta_p = array_of<3>(j, "delta_p");
+    c.robot_position = array_of<3>(j, "robot_position");
+    c.robot_orientation = quaternion_of(j, "robot_orientation");
+  }
   c.concealed = integer_of(j, "concealed");
   const json& latency = field(j, "latency_s");
   if (latency.is_number()) c.latency_s = latency.get<double>();

@@ -23,6 +23,7 @@ std::vector<eval::DecodedWindow> DecodedSession::windows() const {
     w.window = window[i];
     w.valid = valid[i];
     w.predicted = predicted[i];
+    w.gesture_valid = window[i] >= 0 && predicted[i] >= 0;  // the networks ran exactly when there is an arg-max
     w.gesture = gesture[i];
     w.force_estimate = force_estimate[i];
     w.grip_force = grip_force[i];
@@ -30,6 +31,7 @@ std::vector<eval::DecodedWindow> DecodedSession::windows() const {
     w.position = hand_position.row(r).transpose();
     w.orientation = Quatd::from_wxyz(hand_orientation(r, 0), hand_orientation(r, 1), hand_orientation(r, 2),
                                      hand_orientation(r, 3));
+    w.target = robot_position.row(r).transpose();
   }
   return out;
 }
@@ -58,6 +60,8 @@ DecodedSession decoded_from_table(const io::CsvTable& table) {
   const std::size_t cq[4] = {col("hand_qw"), col("hand_qx"), col("hand_qy"), col("hand_qz")};
   d.hand_position.resize(Eigen::Index(n), 3);
   d.hand_orientation.resize(Eigen::Index(n), 4);
+  d.robot_position = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>::Zero(Eigen::Index(n), 3);
+  const bool has_target = table.has_column("robot_px") && table.has_column("robot_py") && table.has_column("robot_pz");
   const int k = int(d.classes.size());
   for (std::size_t i = 0; i < n; ++i) {
     // A class column holds an index into the p_<class> columns; anything
@@ -80,6 +84,8 @@ DecodedSession decoded_from_table(const io::CsvTable& table) {
     d.pose_valid.push_back(table.value(i, cpv) != 0);
     for (int a = 0; a < 3; ++a) d.hand_position(Eigen::Index(i), a) = table.value(i, cpos[a]);
     for (int a = 0; a < 4; ++a) d.hand_orientation(Eigen::Index(i), a) = table.value(i, cq[a]);
+    if (has_target)
+      for (int a = 0; a < 3; ++a) d.robot_position(Eigen::Index(i), a) = table.value(i, col(std::string("robot_p").append(1, "xyz"[a]).c_str()));
   }
   return d;
 }

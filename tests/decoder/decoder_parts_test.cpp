@@ -21,8 +21,8 @@ TEST(Debouncer, ChangesOnlyAfterThreeEqualPredictions) {
   EXPECT_EQ(immediate.update(5), 5);
 }
 
-TEST(ForceLatch, AveragesTheFirstWindowsThenHolds) {
-  ForceLatch latch(ForcePolicy::latch, 3);
+TEST(ForceCommand, TheLatchAveragesTheFirstWindowsThenHolds) {
+  ForceCommand latch({.policy = ForcePolicy::latch, .latch_windows = 3});
   latch.transition();
   EXPECT_DOUBLE_EQ(latch.update(10), 10);
   EXPECT_DOUBLE_EQ(latch.update(20), 15);
@@ -31,11 +31,51 @@ TEST(ForceLatch, AveragesTheFirstWindowsThenHolds) {
   EXPECT_DOUBLE_EQ(latch.update(90), 20);  // held
   latch.transition();
   EXPECT_DOUBLE_EQ(latch.update(4), 4);
-  ForceLatch cont(ForcePolicy::continuous);
+  ForceCommand cont({.policy = ForcePolicy::continuous});
   EXPECT_DOUBLE_EQ(cont.update(7), 7);
   EXPECT_DOUBLE_EQ(cont.update(9), 9);
   EXPECT_EQ(parse_force_policy("continuous"), ForcePolicy::continuous);
+  EXPECT_EQ(parse_force_policy("settled"), ForcePolicy::settled);
+  EXPECT_EQ(to_string(ForcePolicy::smoothed), "smoothed");
   EXPECT_THROW(parse_force_policy("pid"), ConfigError);
+}
+
+TEST(ForceCommand, SettledFollowsTheRiseThenHoldsThePlateausMean) {
+  ForceCommand c({.policy = ForcePolicy::settled, .settle_windows = 3, .settle_band_n = 1.0, .settle_max_windows = 20});
+  c.transition();
+  // A rise 2, 6, 10, 13, then a plateau 14.0, 14.5, 14.2: settled once the
+  // last three lie within 1 N, holding their mean.
+  for (double v : {2.0, 6.0, 10.0, 13.0, 14.0}) {
+    EXPECT_DOUBLE_EQ(c.update(v), v) << "follows the estimate until it settles";
+    EXPECT_FALSE(c.latched());
+  }
+  EXPECT_DOUBLE_EQ(c.update(14.5), 14.5);  // 13, 14, 14.5: 1.5 N apart, not yet
+  EXPECT_DOUBLE_EQ(c.update(14.2), (14.0 + 14.5 + 14.2) / 3);
+  EXPECT_TRUE(c.latched());
+  EXPECT_DOUBLE_EQ(c.update(3), (14.0 + 14.5 + 14.2) / 3) << "held until the next transition";
+  c.transition();
+  EXPECT_FALSE(c.latched());
+  EXPECT_DOUBLE_EQ(c.update(5), 5);
+}
+
+TEST(ForceCommand, SettledWaitsNoLongerThanItsBound) {
+  ForceCommand c({.policy = ForcePolicy::settled, .settle_windows = 2, .settle_band_n = 0.1, .settle_max_windows = 5});
+  c.transition();
+  // Never settles (steps of 3 N): at the fifth window it holds the mean of the last two.
+  for (int k = 1; k <= 4; ++k) EXPECT_DOUBLE_EQ(c.update(3.0 * k), 3.0 * k);
+  EXPECT_DOUBLE_EQ(c.update(15), (12.0 + 15.0) / 2);
+  EXPECT_TRUE(c.latched());
+}
+
+TEST(ForceCommand, SmoothedIsAMovingAverageRestartedAtTransitions) {
+  ForceCommand c({.policy = ForcePolicy::smoothed, .smoothing_windows = 4});
+  c.transition();
+  EXPECT_DOUBLE_EQ(c.update(8), 8);                // the first estimate starts it
+  EXPECT_DOUBLE_EQ(c.update(12), 8 + (12 - 8) / 4.0);
+  EXPECT_DOUBLE_EQ(c.update(12), 9 + (12 - 9) / 4.0);
+  EXPECT_FALSE(c.latched());
+  c.transition();
+  EXPECT_DOUBLE_EQ(c.update(2), 2);
 }
 
 TEST(ClockMap, LearnsOffsetAndDriftThroughJitteredDelays) {

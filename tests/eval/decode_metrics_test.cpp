@@ -29,7 +29,7 @@ std::vector<DecodedWindow> decoded(const io::Recording& r, int (*deb)(double)) {
     DecodedWindow w;
     w.t = k * 0.1;
     w.window = k - 1;
-    w.valid = true;
+    w.valid = w.gesture_valid = true;
     w.predicted = r.labels->at(w.t - 0.05);
     w.gesture = deb(w.t);
     out.push_back(w);
@@ -78,6 +78,92 @@ TEST(DecodeMetrics, GraspSuccessNeedsACatchWithinTheOnsetTimeAndAHoldToRelease) 
   const auto j = m.to_json();
   EXPECT_EQ(j.at("grasp_success").at("CG").at("successes"), 1);
   EXPECT_EQ(j.at("grasp_onset_s"), 1.0);
+}
+
+// The grip command and the position target scored against known truths:
+// a force sensor reading 10 N during the CG grasp (2-5 s), an estimate that
+// is exact, and a command held at 8 N (a latch that held too early); the
+// hand moving at 0.1 m/s along x with motion capture, the target lagging
+// it by a constant 1 cm, and a grip that steps every window while held.
+TEST(DecodeMetrics, TheGripCommandAndThePositionTargetAreScoredAsTheRobotGetsThem) {
+  io::Recording r = labelled();
+  io::ForceStream f;
+  f.rate_hz = 100;
+  for (int k = 0; k <= 1500; ++k) {
+    f.t.push_back(k * 0.01);
+    const double t = k * 0.01;
+    f.value.push_back(t >= 2 && t < 5 ? 10.0 + (t - 2) : 0.0);  // 10 N rising by 1 N/s, 0 elsewhere
+  }
+  r.force = f;
+  io::MocapStream mc;
+  mc.rate_hz = 100;
+  mc.position.resize(1501, 3);
+  mc.quat.resize(1501, 4);
+  for (int k = 0; k <= 1500; ++k) {
+    mc.t.push_back(k * 0.01);
+    mc.position.row(k) << 0.1 * k * 0.01, 0, 0;
+    mc.quat.row(k) << 1, 0, 0, 0;
+  }
+  r.mocap = mc;
+  auto d = decoded(r, [](double t) { return t - 0.05 >= 2 && t - 0.05 < 5 ? 1 : 0; });
+  for (auto& w : d) {
+    const double centre = w.t - 0.05;
+    const bool grasp = centre >= 2 && centre < 5;
+    w.force_estimate = grasp ? 10.0 + (centre - 2) : 0.0;
+    w.grip_force = grasp ? 8.0 + (w.window % 2) * 0.5 : 0.0;  // 8 and 8.5 N alternating: a step every window
+    w.pose_valid = true;
+    w.position = Eigen::Vector3d(0.1 * w.t, 0, 0);
+    w.target = Eigen::Vector3d(0.1 * w.t - 0.01, 0, 0);
+  }
+  const DecodeMetrics m = decode_metrics(r, d, kClasses, 0.1, 1.0);
+  ASSERT_EQ(m.force.count("CG"), 1u);
+  EXPECT_NEAR(m.force.at("CG").r2, 1.0, 1e-9);
+  EXPECT_NEAR(m.force.at("CG").rmse, 0.0, 1e-9);
+  // The command against the same 30 windows: errors 10 + (c - 2) - 8 or - 8.5.
+  const ForceFit& g = m.grip.at("CG");
+  EXPECT_EQ(g.windows, 30);
+  double sq = 0;
+  for (int k = 0; k < 30; ++k) {
+    const double truth = 10.0 + (0.05 + 0.1 * k), cmd = 8.0 + ((20 + k) % 2) * 0.5;  // window index 20 + k
+    sq += (truth - cmd) * (truth - cmd);
+  }
+  EXPECT_NEAR(g.rmse, std::sqrt(sq / 30), 1e-9);
+  EXPECT_LT(g.r2, 0.0) << "a command held low explains less than the mean does";
+  EXPECT_EQ(m.grip_all.windows, 30);
+  // Over the whole session the command is right at rest (0 N): 150 windows.
+  EXPECT_EQ(m.grip_session.windows, 150);
+  EXPECT_GT(m.grip_session.r2, 0.8);
+  // Held from 3 s (onset + 1 s) to 4.8 s (release - 0.2 s): the windows
+  // ending at 3.0 .. 4.8 (18 or 17 steps of 0.1 s, as the last window's
+  // time rounds), every one of them a change.
+  EXPECT_NEAR(m.held_s, 1.75, 0.051);
+  EXPECT_NEAR(m.grip_changes_per_s, 10.0, 1e-9);
+  // Third differences of an alternation a, b, a, b: 4 (b - a) - ... = 2 N per (0.1 s)^3.
+  EXPECT_NEAR(m.grip_jerk_rms, 2.0 / 1e-3, 1e-6);
+  EXPECT_NEAR(m.target_jerk_rms, 0.0, 1e-6);  // a constant velocity has no jerk
+  // Both move as motion capture does: displacement errors 0, the target's constant offset cancels.
+  EXPECT_NEAR(m.position_rmse_m, 0.0, 1e-9);
+  EXPECT_NEAR(m.target_rmse_m, 0.0, 1e-9);
+  const auto j = m.to_json();
+  EXPECT_EQ(j.at("grip_command").at("CG").at("windows"), 30);
+  EXPECT_DOUBLE_EQ(j.at("CA").get<double>(), m.ca_debounced);
+  EXPECT_DOUBLE_EQ(j.at("ca_debounced").get<double>(), m.ca_debounced) << "the 0.1 name is kept as an alias";
+  EXPECT_DOUBLE_EQ(j.at("force_estimate").at("CG").at("R2").get<double>(), m.force.at("CG").r2);
+}
+
+// A session without a hand pose is scored on what it has.
+TEST(DecodeMetrics, WindowsWithoutAPoseStillScoreTheGesture) {
+  const io::Recording r = labelled();
+  auto d = decoded(r, [](double t) { return t - 0.05 >= 2 && t - 0.05 < 5 ? 1 : 0; });
+  for (auto& w : d) {
+    w.valid = false;  // no pose: the command as a whole is not valid
+    w.has_pose = w.pose_valid = false;
+  }
+  const DecodeMetrics m = decode_metrics(r, d, kClasses, 0.1, 1.0);
+  EXPECT_EQ(m.labelled_windows, 150);
+  EXPECT_EQ(m.valid_windows, 0);
+  EXPECT_GT(m.ca_debounced, 0.5);
+  EXPECT_EQ(m.pose_samples, 0);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@ DecoderOutput output() {
   o.t = 1.2345;
   o.window = 307;
   o.valid = true;
+  o.gesture_valid = true;
   o.probabilities = Eigen::Vector3f(0.25f, 0.7f, 0.05f);
   o.predicted = 1;
   o.gesture = 1;
@@ -34,7 +35,7 @@ TEST(CommandJson, AKnownOutputGivesAKnownLine) {
   std::string line;
   format_command(line, output(), kClasses, CommandContext{2, 0.0021});
   EXPECT_EQ(line,
-            "{\"t\":1.2345,\"window\":307,\"valid\":true,\"flags\":[],\"reason\":\"ok\",\"predicted\":1,\"gesture\":\"CG\","
+            "{\"t\":1.2345,\"window\":307,\"valid\":true,\"flags\":[],\"reason\":\"ok\",\"gesture_valid\":true,\"predicted\":1,\"gesture\":\"CG\","
             "\"gesture_index\":1,\"probabilities\":{\"Re\":0.25,\"CG\":0.7,\"SG\":0.05},\"force_estimate\":11.8,"
             "\"grip_force\":12.1,\"pose_valid\":true,\"hand_position\":[0.12,-0.03,0.25],\"hand_orientation\":[1,0,0,0],"
             "\"delta_p\":[0.001,0,0],\"robot_position\":[0.42,0.1,0.3],\"robot_orientation\":[0,1,0,0],\"concealed\":2,"
@@ -78,6 +79,22 @@ TEST(CommandJson, ReadsBackWhatItWroteExactly) {
   EXPECT_EQ(c.grip_force, 12.1);
   ASSERT_TRUE(c.latency_s.has_value());
   EXPECT_EQ(*c.latency_s, 1e-3);
+}
+
+TEST(CommandJson, ASessionWithoutAHandPoseHasNullPoseAndTarget) {
+  DecoderOutput o = output();
+  o.has_pose = false;
+  o.pose_valid = false;
+  std::string line;
+  format_command(line, o, kClasses, CommandContext{});
+  EXPECT_NE(line.find("\"hand_position\":null,\"hand_orientation\":null,\"delta_p\":null,\"robot_position\":null,"
+                      "\"robot_orientation\":null"),
+            std::string::npos)
+      << line;
+  const Command c = parse_command(line);
+  EXPECT_FALSE(c.has_pose);
+  EXPECT_TRUE(c.gesture_valid);
+  EXPECT_EQ(c.grip_force, 12.1);
 }
 
 TEST(CommandJson, ANameWithQuotesCannotBreakTheLine) {

@@ -5,6 +5,7 @@
 
 #include <deque>
 
+#include "midhmi/models/model_file.hpp"
 #include "midhmi/online/recording_player.hpp"
 #include "midhmi_test.hpp"
 #include "small_session.hpp"
@@ -250,6 +251,29 @@ TEST(Decoder, ResetStartsANewSessionThatDecodesLikeAFreshDecoder) {
     EXPECT_EQ(a[i].robot_position, b[i].robot_position);
     EXPECT_EQ(a[i].gesture, b[i].gesture);
   }
+}
+
+TEST(Decoder, WithoutAHandPoseTheGestureAndGripAreValidAlone) {
+  const io::Recording r = test::small_recording(1.0, 4);
+  DecoderOptions o;
+  o.hand_pose = false;
+  Decoder d(models::Model<float>::load(kModel), o);
+  long outputs = 0, valid = 0;
+  play_recording(d, r, [&](const DecoderOutput& out) {
+    ++outputs;
+    EXPECT_FALSE(out.has_pose);
+    EXPECT_FALSE(out.pose_valid);
+    EXPECT_EQ(out.flags & kNoPose, 0u);
+    EXPECT_EQ(out.robot_position, Eigen::Vector3d::Zero()) << "no position target moves";
+    EXPECT_EQ(out.valid, out.gesture_valid) << "validity is the gesture's and grip's alone";
+    valid += out.valid;
+  });
+  EXPECT_GT(valid, outputs - 5);  // all but the windows before both IMUs cover the sEMG (the wrist quaternion)
+  // With a pose expected, the same session's first windows wait for it.
+  Decoder with_pose = Decoder::from_file(kModel);
+  long no_pose = 0;
+  play_recording(with_pose, r, [&](const DecoderOutput& out) { no_pose += (out.flags & kNoPose) != 0; });
+  EXPECT_EQ(no_pose, 0) << "this session has a hand IMU, so its pose is there";
 }
 
 TEST(Decoder, PushesSayWhyASampleIsRejected) {

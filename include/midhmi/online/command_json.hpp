@@ -34,12 +34,16 @@ struct Command {
   bool valid = false;
   std::vector<std::string> flags;
   std::string reason;
+  bool gesture_valid = false;  ///< the networks ran on this window (gesture and grip are good)
   int predicted = -1;
   std::string gesture;
   int gesture_index = 0;
   std::vector<std::pair<std::string, double>> probabilities;  ///< in the model's class order
   double force_estimate = 0, grip_force = 0;
   bool pose_valid = false;
+  /// false for a session without a hand pose: the five pose and target
+  /// fields are null on the line, and zero here.
+  bool has_pose = true;
   Eigen::Vector3d hand_position = Eigen::Vector3d::Zero();
   Quatd hand_orientation;
   Eigen::Vector3d delta_p = Eigen::Vector3d::Zero();

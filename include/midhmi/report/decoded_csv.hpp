@@ -22,6 +22,8 @@ struct DecodedSession {
   std::vector<double> force_estimate, grip_force;  ///< N
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> hand_position;  ///< m
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> hand_orientation;  ///< w, x, y, z
+  /// The position command p_Rc (m), from the robot_p* columns (zero where a table has none).
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> robot_position;
   std::size_t size() const noexcept { return t.size(); }
   /// What eval::decode_metrics() scores.
   std::vector<eval::DecodedWindow> windows() const;

@@ -287,8 +287,10 @@ struct Ros2Publisher::Impl {
     probabilities.data._buffer = data.data();
     probabilities.data._length = probabilities.data._maximum = std::uint32_t(data.size());
     valid.data = out.valid;
-    write(kTarget, &target);
-    write(kHand, &hand);
+    if (out.has_pose) {  // a session without a hand pose has no pose and no position target to send
+      write(kTarget, &target);
+      write(kHand, &hand);
+    }
     write(kGrip, &grip);
     write(kGesture, &gesture);
     write(kProbabilities, &probabilities);
