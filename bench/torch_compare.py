@@ -30,9 +30,9 @@ import torch
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "python"))
-from midhmi_torch.adfnet import AdfNet  # noqa: E402
-from midhmi_torch.mcfnet import McfNet  # noqa: E402
-from midhmi_torch.stationarity_mlp import StationarityMlp  # noqa: E402
+from midhmi.torch.adfnet import AdfNet  # noqa: E402
+from midhmi.torch.mcfnet import McfNet  # noqa: E402
+from midhmi.torch.stationarity_mlp import StationarityMlp  # noqa: E402
 
 CLASSES = ["Re", "CG", "SG", "LG", "HG", "PP", "TP", "LP"]
 

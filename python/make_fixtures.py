@@ -32,12 +32,12 @@ from torch import nn
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-from midhmi_torch.blocks import FE, ChannelAttention, ResBlock, TemporalAttention  # noqa: E402
-from midhmi_torch.adfnet import AdfNet  # noqa: E402
-from midhmi_torch.mcfnet import McfNet  # noqa: E402
-from midhmi_torch.stationarity_mlp import StationarityMlp  # noqa: E402
-from midhmi_torch.safetensors_io import align_order, read_safetensors, write_safetensors  # noqa: E402
-from midhmi_torch.model_file import load_model_file, save_model  # noqa: E402
+from midhmi.torch.blocks import FE, ChannelAttention, ResBlock, TemporalAttention  # noqa: E402
+from midhmi.torch.adfnet import AdfNet  # noqa: E402
+from midhmi.torch.mcfnet import McfNet  # noqa: E402
+from midhmi.torch.stationarity_mlp import StationarityMlp  # noqa: E402
+from midhmi.torch.safetensors_io import align_order, read_safetensors, write_safetensors  # noqa: E402
+from midhmi.torch.model_file import load_model_file, save_model  # noqa: E402
 
 CLASSES = ["Re", "CG", "SG", "LG", "HG", "PP", "TP", "LP"]
 SMALL = {"emg_channels": 8, "quat_channels": 4, "kernel": 5, "fe_blocks": 2}

@@ -49,7 +49,7 @@ sys.path.insert(0, HERE)
 
 from make_fixtures import (CALIBRATION, SMALL_WINDOW, WRIST, dumps, f32, f64,  # noqa: E402
                            make_adf, make_mcf, make_zupt, random_quaternions, raw_emg, uniform)
-from midhmi_torch.model_file import load_model_file, save_model  # noqa: E402
+from midhmi.torch.model_file import load_model_file, save_model  # noqa: E402
 
 LR = 1e-3
 BETAS = (0.9, 0.999)

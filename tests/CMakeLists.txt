@@ -48,7 +48,7 @@ add_test(NAME consumer_find_package
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(consumer_find_package PROPERTIES LABELS install TIMEOUT 600)
 
-# python/midhmi_torch against the C++ side: strict loading of trained and
+# midhmi.torch (python/midhmi/torch) against the C++ side: strict loading of trained and
 # default model files, outputs against `midhmi infer`. Debian's interpreter
 # (where python3-torch lives); skipped (77) without PyTorch.
 find_program(MIDHMI_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -16,10 +16,10 @@ import torch
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-from midhmi_torch import AdfNet, McfNet, StationarityMlp  # noqa: E402
-from midhmi_torch.blocks import canonical_quaternions  # noqa: E402
-from midhmi_torch.model_file import ModelFileError, load_model, load_model_file, save_model  # noqa: E402
-from midhmi_torch.safetensors_io import SafetensorsError, read_safetensors, write_safetensors  # noqa: E402
+from midhmi.torch import AdfNet, McfNet, StationarityMlp  # noqa: E402
+from midhmi.torch.blocks import canonical_quaternions  # noqa: E402
+from midhmi.torch.model_file import ModelFileError, load_model, load_model_file, save_model  # noqa: E402
+from midhmi.torch.safetensors_io import SafetensorsError, read_safetensors, write_safetensors  # noqa: E402
 
 torch.set_num_threads(1)
 

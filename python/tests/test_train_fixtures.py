@@ -19,8 +19,8 @@ import torch.nn.functional as F
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-from midhmi_torch.model_file import load_model_file  # noqa: E402
-from midhmi_torch.safetensors_io import read_safetensors  # noqa: E402
+from midhmi.torch.model_file import load_model_file  # noqa: E402
+from midhmi.torch.safetensors_io import read_safetensors  # noqa: E402
 
 torch.set_num_threads(1)
 

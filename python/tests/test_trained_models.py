@@ -17,8 +17,8 @@ import torch
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-from midhmi_torch.model_file import load_model_file  # noqa: E402
-from midhmi_torch.safetensors_io import read_safetensors, write_safetensors  # noqa: E402
+from midhmi.torch.model_file import load_model_file  # noqa: E402
+from midhmi.torch.safetensors_io import read_safetensors, write_safetensors  # noqa: E402
 
 CLI = os.environ.get("MIDHMI_CLI")
 MODELS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "models")
