@@ -148,7 +148,11 @@ CalibrationReport calibrate(const OrientationSeries& imu, const OrientationSerie
   report.q_offset = fit.q_offset;
   report.q_mount = fit.q_mount;
   report.sigma_deg = sigma_deg_of(fit.offset_covariance);
-  if (fit.mount_covariance) report.sigma_mount_deg = sigma_deg_of(*fit.mount_covariance);
+  report.q_offset_covariance = fit.offset_covariance;
+  if (fit.mount_covariance) {
+    report.sigma_mount_deg = sigma_deg_of(*fit.mount_covariance);
+    report.q_mount_covariance = fit.mount_covariance;
+  }
   report.samples = paired.size();
   report.dropped = paired.outside_overlap + paired.in_gaps;
   report.iterations = fit.iterations;

@@ -9,6 +9,7 @@
 // with q_mount = imubody_q_mocapbody the identity unless it is estimated.
 // A robust (Huber) nonlinear least-squares fit on the rotation manifold,
 // started from closed forms.
+#include <Eigen/Core>
 #include <array>
 #include <cstddef>
 #include <optional>
@@ -82,6 +83,10 @@ struct CalibrationReport {
   std::array<double, 3> sigma_deg{};
   /// The same for q_mount, about the IMU body x, y, z axes; set with q_mount.
   std::optional<std::array<double, 3>> sigma_mount_deg;
+  /// The covariance of that perturbation phi (rad^2, world axes), whose
+  /// diagonal sigma_deg is; and of q_mount's (body axes), set with q_mount.
+  Eigen::Matrix3d q_offset_covariance = Eigen::Matrix3d::Zero();
+  std::optional<Eigen::Matrix3d> q_mount_covariance;
   /// The relative-rotation axis spread (axis_spread_deg()); set with q_mount.
   std::optional<double> axis_spread_deg;
 
