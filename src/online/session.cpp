@@ -156,11 +156,13 @@ void Session::finish(bool flush) {
   drain();
 }
 
-long Session::play() {
+long Session::play(bool flush) {
   const long before = commands_;
   merge(now(), true);
-  decoder_.flush();
-  drain();
+  if (flush) {
+    decoder_.flush();
+    drain();
+  }
   finished_ = true;
   return commands_ - before;
 }

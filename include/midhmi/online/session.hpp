@@ -118,8 +118,10 @@ class Session {
   /// without waiting, flushes the Decoder and sends the last outputs.
   void finish(bool flush = true);
   /// A recording's session at once: every sample in time order, no waiting,
-  /// then flush(); returns the outputs sent.
-  long play();
+  /// then (with `flush`) the Decoder's flush(); returns the outputs sent.
+  /// Without `flush`, the samples were one block of a longer session: the
+  /// Decoder keeps waiting for the next block's.
+  long play(bool flush = true);
 
   /// Every stream has ended and nothing is queued.
   bool ended() const noexcept;
