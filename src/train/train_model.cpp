@@ -35,14 +35,6 @@ bool is_rest(const std::string& name) {
   return n == "re" || n == "rest" || n == "neutral";
 }
 
-signal::Preprocessing resolve_preprocessing(const TrainConfig& c, double rate_hz) {
-  if (c.preprocessing) return signal::Preprocessing::from_json(*c.preprocessing);
-  // The paper's 20-450 Hz band needs a rate above 900 Hz; a MYO at 200 Hz
-  // gets its sEMG as the device filtered it.
-  if (rate_hz >= 1000.0) return signal::Preprocessing::standard(rate_hz, c.mains_hz);
-  return {};
-}
-
 StationaritySamples concat(const std::vector<StationaritySamples>& parts) {
   StationaritySamples out;
   Eigen::Index n = 0;
@@ -139,6 +131,14 @@ json force_metrics(nn::train::McfNetTrain<float>& net, const Dataset& d, const s
 }
 
 }  // namespace
+
+signal::Preprocessing resolve_preprocessing(const TrainConfig& c, double rate_hz) {
+  if (c.preprocessing) return signal::Preprocessing::from_json(*c.preprocessing);
+  // The paper's 20-450 Hz band needs a rate above 900 Hz; a MYO at 200 Hz
+  // gets its sEMG as the device filtered it.
+  if (rate_hz >= 1000.0) return signal::Preprocessing::standard(rate_hz, c.mains_hz);
+  return {};
+}
 
 SplitIndices split_by_subject(const std::vector<std::string>& subjects, const std::vector<std::string>& sessions) {
   std::map<std::string, std::vector<std::size_t>> by_subject;

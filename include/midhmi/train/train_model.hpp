@@ -50,6 +50,11 @@ struct TrainConfig {
   }
 };
 
+/// The sEMG filters of a model trained with `config` on sEMG at `rate_hz`:
+/// config.preprocessing, or else the paper's band-pass and mains notch at
+/// rates of 1 kHz and above, none below.
+signal::Preprocessing resolve_preprocessing(const TrainConfig& config, double rate_hz);
+
 /// Recordings with the names they are reported under (their files).
 struct RecordingSet {
   std::vector<io::Recording> recordings;
