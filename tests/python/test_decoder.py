@@ -1,0 +1,180 @@
+"""The Decoder from Python: a recording decoded here gives `midhmi decode`'s
+CSV (the same columns, the same numbers at the CSV's 10 significant
+digits); blocks pushed through the session merge give exactly what a whole
+decode gives; pushes report admissions; bad arrays and options are errors
+that name them."""
+
+import csv
+import math
+
+import numpy as np
+import pytest
+
+import midhmi
+from conftest import default_model, run_cli
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+
+def assert_equals_cli_csv(out, columns, path, units=0):
+    """`out` is the CSV at its precision: 10 significant digits (std::to_chars general, as %.10g), exactly, or
+    within `units` units of the 10th digit."""
+    header, rows = read_csv(path)
+    assert header == columns
+    assert list(out) == columns
+    assert len(rows) == len(out["t"]) > 0
+    for j, name in enumerate(header):
+        for i, row in enumerate(rows):
+            ours, theirs = "%.10g" % out[name][i], row[j]
+            if ours != theirs:
+                unit = 10.0 ** (math.floor(math.log10(abs(float(theirs)))) - 9) if float(theirs) else 0.0
+                assert abs(out[name][i] - float(theirs)) <= units * unit, (name, i, ours, theirs)
+
+
+@pytest.mark.parametrize("which", ["myo", "armband"])
+@pytest.mark.parametrize("estimator", ["soft-zupt", "ekf"])
+def test_decode_equals_the_command_line(which, estimator, myo_sessions, armband_session, tmp_path):
+    recording = myo_sessions[0] if which == "myo" else armband_session
+    r = midhmi.read_recording(recording)
+    model = default_model(r.emg.channels)
+    run_cli("decode", "--model", model, "--recording", recording, "--out", tmp_path / "cli.csv", "--estimator", estimator)
+    d = midhmi.Decoder(model, pose_estimator=estimator)
+    out = d.decode(r)
+    assert d.columns == midhmi.output_columns(d.class_names)
+    # The `midhmi` executable holds its own copy of the header-defined ZuptEkf
+    # (its vtable is exported and interposes the library's), which differs in
+    # the last bits of a position now and then: a difference of 1e-17 m shows
+    # in the 10th digit of a delta_p of 1e-9 m. Everything else is exact.
+    assert_equals_cli_csv(out, d.columns, tmp_path / "cli.csv", units=0 if estimator == "soft-zupt" else 1)
+    # A path decodes as the same recording, and decode starts a new session each time: bit for bit.
+    again = d.decode(recording)
+    for c in d.columns:
+        assert np.array_equal(again[c], out[c]), c
+    assert d.stats["windows"] == len(out["t"])
+    assert d.stats["emg_samples"] == len(r.emg.t)
+
+
+def blocks(r, seconds):
+    """The recording's streams cut at the same times into blocks."""
+    e, h, f = r.emg, r.imu_hand, r.imu_forearm
+    edges = np.arange(0.0, e.t[-1] + seconds, seconds)
+    for a, b in zip(edges[:-1], edges[1:]):
+        me, mh, mf = [(s.t >= a) & (s.t < b) for s in (e, h, f)]
+        yield (midhmi.EmgStream(e.t[me], e.data[me], rate_hz=e.rate_hz),
+               midhmi.ImuStream(h.t[mh], h.acc[mh], h.gyro[mh], h.quat[mh], rate_hz=h.rate_hz),
+               midhmi.ImuStream(f.t[mf], quat=f.quat[mf], rate_hz=f.rate_hz))
+
+
+def test_blocks_pushed_give_exactly_the_whole_decode(myo_sessions):
+    r = midhmi.read_recording(myo_sessions[1])
+    d = midhmi.Decoder(default_model(8))
+    whole = d.decode(r)
+    d.reset()
+    parts = []
+    for emg, hand, fore in blocks(r, 0.7):
+        admissions = d.push(emg=emg, imu_hand=hand, imu_forearm=fore)
+        assert sorted(admissions) == ["emg", "imu_forearm", "imu_hand"]
+        assert len(admissions["emg"]) == len(emg.t) and not admissions["emg"].any()  # 0: accepted
+        parts.append(d.poll_all())
+    d.flush()
+    parts.append(d.poll_all())
+    for c in d.columns:
+        assert np.array_equal(np.concatenate([p[c] for p in parts]), whole[c]), c
+
+
+def test_poll_gives_the_outputs_one_by_one(myo_sessions):
+    r = midhmi.read_recording(myo_sessions[2])
+    d = midhmi.Decoder(default_model(8))
+    whole = d.decode(r)
+    d.reset()
+    e, h, f = r.emg, r.imu_hand, r.imu_forearm
+    d.push(emg=e, imu_hand=h, imu_forearm=f)
+    d.flush()
+    outs = []
+    while (o := d.poll()) is not None:
+        outs.append(o)
+    assert [o.t for o in outs] == whole["t"].tolist()
+    assert [o.gesture for o in outs] == whole["gesture"].tolist()
+    np.testing.assert_array_equal([o.grip_force for o in outs], whole["grip_force"])
+    np.testing.assert_array_equal(np.stack([o.hand_orientation for o in outs])[:, 0], whole["hand_qw"])
+    first = outs[0]
+    assert first.probabilities.dtype == np.float32 and first.probabilities.shape == (len(d.class_names),)
+    assert abs(float(first.probabilities.sum()) - 1) < 1e-5
+    assert first.flag_names == [] and first.valid
+
+
+def test_pushes_report_admissions(myo_sessions):
+    r = midhmi.read_recording(myo_sessions[0])
+    d = midhmi.Decoder(default_model(8), max_abs_emg=1e3)
+    e = r.emg
+    x = e.data[:20].copy()
+    x[4, 1] = 5e3  # beyond max_abs_emg
+    a = d.push_emg(e.t[:20], x)
+    assert a.dtype == np.uint8 and a.shape == (20,)
+    assert [midhmi.ADMISSIONS[k] for k in a[3:6]] == ["accepted", "out_of_range", "accepted"]
+    # Samples not after the stream's previous one.
+    assert [midhmi.ADMISSIONS[k] for k in d.push_emg(e.t[10:12], e.data[10:12])] == ["out_of_order"] * 2
+    h = r.imu_hand
+    q = h.quat[:3].copy()
+    q[1] *= 1.5  # not a unit quaternion
+    assert [midhmi.ADMISSIONS[k] for k in d.push_hand_imu(h.t[:3], h.acc[:3], h.gyro[:3], q)] == [
+        "accepted", "not_unit_quaternion", "accepted"]
+    assert [midhmi.ADMISSIONS[k] for k in d.push_forearm_imu(h.t[:3], r.imu_forearm.quat[:3])] == ["accepted"] * 3
+    s = d.stats
+    assert (s["rejected_emg"], s["rejected_hand"], s["emg_samples"], s["hand_samples"]) == (3, 1, 19, 2)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda d, e: d.push_emg(e.t[:5], e.data[:5].astype(np.float64)), "Decoder.push_emg: x has dtype float64, expected float32"),
+    (lambda d, e: d.push_emg(e.t[:5], e.data[:5, :3]), "Decoder.push_emg: x has shape (5, 3), expected (N, 8)"),
+    (lambda d, e: d.push_emg(e.t[:5], e.data[:4]), "Decoder.push_emg: x has 4 rows, t has 5"),
+    (lambda d, e: d.push_emg(e.t[:5].astype(np.float32), e.data[:5]), "Decoder.push_emg: t has dtype float32, expected float64"),
+    (lambda d, e: d.push_emg(np.r_[e.t[:3], e.t[2:4]], e.data[:5]), "Decoder.push_emg: t[3] = 0.01 does not increase (t[2] = 0.01)"),
+    (lambda d, e: d.push_emg(e.t[:5], np.where(np.arange(40).reshape(5, 8) == 17, np.nan, e.data[:5]).astype(np.float32)),
+     "Decoder.push_emg: x[2, 1] is nan"),
+    (lambda d, e: d.push_hand_imu(e.t[:5], np.zeros((5, 3)), np.zeros((5, 2))), "Decoder.push_hand_imu: gyro has shape (5, 2), expected (N, 3)"),
+    (lambda d, e: d.push_forearm_imu(e.t[:2], [[1.0, 0, 0, 0], [np.inf, 0, 0, 0]]), "Decoder.push_forearm_imu: quat[1, 0] is infinite"),
+    (lambda d, e: d.push_emg("0.1", e.data[:1]), "Decoder.push_emg: t has dtype <U3, expected float64"),
+    (lambda d, e: d.set_robot_pose([0.0, 0.0], [1.0, 0, 0, 0]), "Decoder.set_robot_pose: position has shape (2,), expected (3,)"),
+])
+def test_bad_arrays_raise_naming_the_argument(myo_sessions, call, message):
+    d = midhmi.Decoder(default_model(8))
+    e = midhmi.read_recording(myo_sessions[0]).emg
+    with pytest.raises(midhmi.InputError) as err:
+        call(d, e)
+    assert str(err.value) == message
+    assert d.stats["emg_samples"] == 0  # nothing of a refused block was pushed
+
+
+def test_options_are_the_decoder_options(myo_sessions, tmp_path):
+    model = default_model(8)
+    assert midhmi.DECODER_OPTIONS["debounce_windows"] == 3 and midhmi.DECODER_OPTIONS["pose_detector"] is None
+    with pytest.raises(midhmi.ConfigError, match="unknown option 'debounce' \\(known: debounce_windows, "):
+        midhmi.Decoder(model, debounce=5)
+    with pytest.raises(midhmi.ConfigError, match="unknown position estimator 'kalman' \\(expected soft-zupt, naive or ekf\\)"):
+        midhmi.Decoder(model, pose_estimator="kalman")
+    with pytest.raises(midhmi.ConfigError, match="option 'debounce_windows' is a str, expected int"):
+        midhmi.Decoder(model, debounce_windows="3")
+    with pytest.raises(midhmi.InputError, match="nothere.safetensors"):
+        midhmi.Decoder(tmp_path / "nothere.safetensors")
+    # Options change what is decoded as they change `midhmi decode`'s.
+    recording = myo_sessions[3]
+    run_cli("decode", "--model", model, "--recording", recording, "--out", tmp_path / "cli.csv", "--debounce", 6,
+            "--force-policy", "continuous", "--q-offset", "0.7071067811865476,0,0,0.7071067811865476")
+    d = midhmi.Decoder.from_file(model, debounce_windows=6, force_policy="continuous", q_offset=[1.0, 0, 0, 1.0])
+    assert_equals_cli_csv(d.decode(recording), d.columns, tmp_path / "cli.csv")
+
+
+def test_the_decoder_describes_its_model():
+    d = midhmi.Decoder(default_model(8))
+    meta = d.metadata
+    assert meta == midhmi.model_metadata(default_model(8))
+    window = meta["window"]
+    assert (d.emg_channels, d.emg_rate_hz, d.window_length, d.window_step) == (8, window["rate_hz"], window["length"], window["step"])
+    assert d.window_step_s == window["step"] / window["rate_hz"]
+    assert meta["networks"]["adf"]["classes"] == d.class_names
+    assert meta["networks"]["adf"]["emg_channels"] == 8
