@@ -3,8 +3,6 @@
 // [windows, channels, samples]), or one window [C, T].
 #include <pybind11/stl.h>
 
-#include <optional>
-
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "midhmi/signal/features.hpp"
@@ -22,16 +20,18 @@ std::vector<signal::Feature> features_of(py::handle spec) {
   return out;
 }
 
-// ZC's and SSC's thresholds have no default (features.hpp): required when used.
-signal::FeatureThresholds thresholds_for(const std::vector<signal::Feature>& features, std::optional<double> zc, std::optional<double> ssc,
+// ZC's and SSC's thresholds have no default (features.hpp): required when
+// used. Each is None or a number.
+signal::FeatureThresholds thresholds_for(const std::vector<signal::Feature>& features, py::handle zc_obj, py::handle ssc_obj,
                                          const std::string& who) {
+  const double zc = zc_obj.is_none() ? 0.0 : zc_obj.cast<double>(), ssc = ssc_obj.is_none() ? 0.0 : ssc_obj.cast<double>();
   for (const signal::Feature f : features) {
-    if (f == signal::Feature::zc && !zc)
+    if (f == signal::Feature::zc && zc_obj.is_none())
       throw ConfigError(who + ": ZC needs zc_threshold (signal units, uV for midhmi sEMG; no default: choose it from the noise)");
-    if (f == signal::Feature::ssc && !ssc)
+    if (f == signal::Feature::ssc && ssc_obj.is_none())
       throw ConfigError(who + ": SSC needs ssc_threshold (squared signal units, uV^2; no default: choose it from the noise)");
   }
-  return signal::FeatureThresholds(zc.value_or(0.0), ssc.value_or(0.0));
+  return signal::FeatureThresholds(zc, ssc);
 }
 
 // The windows argument, float32 or float64, [C, T] or [n, C, T].
@@ -77,10 +77,11 @@ void for_each_window(const Windows& w, F&& f) {
 
 struct PyFeatureExtractor {
   signal::FeatureExtractor extractor;
+  std::string who = "FeatureExtractor";  // for messages
 
   // The feature vectors, one row per window (n x d, row-major), and the windows' shape.
   std::vector<double> rows(py::handle windows, Windows& w) const {
-    w = windows_arg(windows, "FeatureExtractor: windows");
+    w = windows_arg(windows, who + ": windows");
     const py::ssize_t d = extractor.size(w.channels);
     std::vector<double> out(std::size_t(w.n * d));
     for_each_window(w, [&](py::ssize_t k, const auto& win) {
@@ -136,7 +137,7 @@ void bind_features(py::module_& m) {
                                  "feature, then of the next ('MAV_ch0' .. 'MAV_ch{C-1}', 'ZC_ch0', ...).\n\n"
                                  "  features: a group name ('HTD') or a list of names from FEATURES\n"
                                  "  zc_threshold (signal units), ssc_threshold (squared units): required when ZC / SSC are used")
-      .def(py::init([](py::handle features, std::optional<double> zc, std::optional<double> ssc) {
+      .def(py::init([](py::handle features, py::handle zc, py::handle ssc) {
              const auto f = features_of(features);
              return PyFeatureExtractor{signal::FeatureExtractor(f, thresholds_for(f, zc, ssc, "FeatureExtractor"))};
            }),
@@ -157,13 +158,15 @@ void bind_features(py::module_& m) {
 
   m.def(
       "feature",
-      [](const std::string& name, py::handle windows, std::optional<double> threshold) {
+      [](const std::string& name, py::handle windows, py::handle threshold) {
         const signal::Feature f = signal::feature_from_name(name);
-        const std::optional<double> zc = f == signal::Feature::zc ? threshold : std::nullopt;
-        const std::optional<double> ssc = f == signal::Feature::ssc ? threshold : std::nullopt;
-        if (threshold && f != signal::Feature::zc && f != signal::Feature::ssc)
-          throw ConfigError("feature: " + name + " takes no threshold");
-        PyFeatureExtractor e{signal::FeatureExtractor(std::vector<signal::Feature>{f}, thresholds_for({f}, zc, ssc, "feature"))};
+        const bool takes = f == signal::Feature::zc || f == signal::Feature::ssc;
+        if (!threshold.is_none() && !takes) throw ConfigError("feature: " + name + " takes no threshold");
+        const py::object none = py::none();
+        PyFeatureExtractor e{signal::FeatureExtractor(std::vector<signal::Feature>{f},
+                                                      thresholds_for({f}, f == signal::Feature::zc ? threshold : py::handle(none),
+                                                                     f == signal::Feature::ssc ? threshold : py::handle(none), "feature")),
+                             "feature"};
         return e.extract(windows);
       },
       py::arg("name"), py::arg("windows"), py::arg("threshold") = py::none(),

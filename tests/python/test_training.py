@@ -1,0 +1,93 @@
+"""Training from Python: midhmi.train() writes the very file `midhmi train`
+writes with the same options; TrainingSet's windows are the recordings'
+samples as `midhmi train` cuts them."""
+
+import json
+
+import numpy as np
+import pytest
+
+import midhmi
+from conftest import run_cli
+
+SMALL = dict(epochs=2, force_epochs=1, zupt_epochs=1, hidden=16, lstm_hidden=16, seed=4, threads=2)
+
+
+def test_train_writes_what_the_command_line_writes(myo_sessions, tmp_path):
+    s = myo_sessions
+    run_cli("train", "--train", ",".join(s[:3]), "--val", s[3], "--test", s[4], "--out", tmp_path / "cli.safetensors",
+            "--metrics", tmp_path / "cli.json", "--epochs", 2, "--force-epochs", 1, "--zupt-epochs", 1, "--hidden", 16,
+            "--lstm-hidden", 16, "--seed", 4, "--threads", 2, "--quiet")
+    epochs, notices = [], []
+    m = midhmi.train(train=s[:3], validation=[s[3]], test=[midhmi.read_recording(s[4])], progress=epochs.append,
+                     notice=notices.append, **SMALL)
+    # The test recording given as an object is named by subject and session, not by its file: only that differs.
+    cli_meta = midhmi.model_metadata(tmp_path / "cli.safetensors")
+    meta = m.metadata
+    assert meta["training"]["splits"]["test"] == ["S01_session5"] and cli_meta["training"]["splits"]["test"] == ["S01_session5.h5"]
+    m = midhmi.train(train=s[:3], validation=[s[3]], test=[s[4]], **SMALL)
+    assert m.to_bytes() == (tmp_path / "cli.safetensors").read_bytes()
+    cli_metrics = json.loads((tmp_path / "cli.json").read_text())
+    for k in ("gesture", "force", "stationarity", "split"):
+        assert m.metrics[k] == cli_metrics[k], k
+    assert m.networks == list(cli_meta["networks"]) and "zupt" in m.networks
+    # Progress after every epoch of every network.
+    assert [(e["network"], e["epoch"]) for e in epochs[:3]] == [("adf", 1), ("adf", 2), ("mcf.CG", 1)]
+    assert epochs[-1]["network"] == "zupt" and {"loss", "val_metric", "metric", "best", "eta_s"} <= set(epochs[0])
+    assert notices == []  # nothing skipped
+    m.write(tmp_path / "py.safetensors")
+    assert midhmi.Decoder(tmp_path / "py.safetensors").class_names == meta["networks"]["adf"]["classes"]
+
+
+def test_a_callback_s_exception_ends_the_training(myo_sessions):
+    class Stop(Exception):
+        pass
+
+    def progress(report):
+        raise Stop(report["network"])
+
+    with pytest.raises(Stop, match="adf"):
+        midhmi.train(train=myo_sessions[:2], progress=progress, **SMALL)
+
+
+def test_options_are_the_command_line_s(myo_sessions):
+    assert midhmi.TRAIN_OPTIONS["epochs"] == 50 and midhmi.TRAIN_OPTIONS["preprocessing"] == "auto"
+    with pytest.raises(midhmi.ConfigError, match="^train: unknown option 'epoch' \\(known: fusion, no_attention, "):
+        midhmi.train(train=myo_sessions[:2], epoch=3)
+    with pytest.raises(midhmi.ConfigError, match="^train: kernel must be odd and positive$"):
+        midhmi.train(train=myo_sessions[:2], kernel=4)
+    with pytest.raises(midhmi.ConfigError, match="^train: unknown fusion 'both'"):
+        midhmi.train(train=myo_sessions[:2], fusion="both")
+    with pytest.raises(midhmi.ConfigError, match="give exactly one of data= or train="):
+        midhmi.train(**SMALL)
+    with pytest.raises(midhmi.InputError, match="has 2 session\\(s\\): splitting 3:1:1 by session needs at least 3"):
+        midhmi.train(data=myo_sessions[:2], **SMALL)
+
+
+def test_the_training_windows_are_the_recordings_samples(myo_sessions):
+    s = midhmi.TrainingSet(train=myo_sessions[:2], validation=[myo_sessions[2]])
+    r = [midhmi.read_recording(p) for p in myo_sessions[:2]]
+    assert s.classes == r[0].labels.names and s.channels == 8 and s.rate_hz == 200.0
+    assert s.metadata()["preprocessing"] == {}  # 200 Hz: the sEMG as the device filtered it
+    assert s.metadata()["window"] == {"rate_hz": 200.0, "length": s.window_length, "step": s.window_step} == {
+        "rate_hz": 200.0, "length": 15, "step": 8}
+    w = s.windows("train")
+    n, t = len(w["gesture"]), s.window_length
+    assert w["emg"].shape == (n, 8, t) and w["emg"].dtype == np.float32 and w["quat"].shape == (n, 4, t)
+    assert set(np.unique(w["session"])) == {0, 1}
+    for i in range(0, n, 37):
+        e = r[w["session"][i]].emg
+        first = w["first"][i]
+        assert np.array_equal(w["emg"][i], e.data[first:first + t].T)
+        assert w["t_end"][i] == e.t[first + t - 1]
+        np.testing.assert_allclose(np.linalg.norm(w["quat"][i], axis=0), 1.0, rtol=1e-6)
+    # The normalisation range of the training split.
+    all_emg = np.concatenate([x.emg.data for x in r])
+    np.testing.assert_array_equal(s.emg_min, all_emg.min(axis=0))
+    np.testing.assert_array_equal(s.emg_max, all_emg.max(axis=0))
+    seq = s.sequences("train", 2, 4)
+    assert seq.shape[1] == 4 and len(seq) > 0
+    assert np.all(w["gesture"][seq] == 2) and np.all(np.diff(w["first"][seq], axis=1) == s.window_step)
+    assert len(s.windows("validation")["gesture"]) > 0 and s.sources["validation"] == [myo_sessions[2]]
+    with pytest.raises(midhmi.ConfigError, match="unknown split 'val'"):
+        s.windows("val")
