@@ -2,16 +2,19 @@
 # Installs the Debian packages midhmi needs, only those that are missing.
 # Idempotent and silent when everything is present. Usage:
 #   scripts/install-deps.sh            build and test dependencies
-#   scripts/install-deps.sh --python   also Debian's PyTorch (fixtures, torch comparison)
+#   scripts/install-deps.sh --python   also Debian's PyTorch (fixtures, torch comparison, midhmi.torch.ddp)
 #   scripts/install-deps.sh --browser  also Chromium (the report's browser test)
 #   scripts/install-deps.sh --fuzz     also clang's sanitizer and libFuzzer runtimes
 set -euo pipefail
 
+# python3-dev, pybind11-dev, python3-numpy and python3-pytest: the Python
+# package midhmi (docs/python.md) and its tests.
 packages=(build-essential cmake pkg-config libeigen3-dev libceres-dev nlohmann-json3-dev
-          libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev)
+          libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev
+          python3-dev pybind11-dev python3-numpy python3-pytest)
 for arg in "$@"; do
   case "$arg" in
-    --python)  packages+=(python3-torch python3-numpy python3-h5py) ;;
+    --python)  packages+=(python3-torch python3-h5py) ;;
     --browser) packages+=(chromium) ;;
     --fuzz)    packages+=(clang libclang-rt-14-dev) ;;
     *) echo "install-deps.sh: unknown option '$arg'" >&2; exit 2 ;;

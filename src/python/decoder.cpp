@@ -74,14 +74,67 @@ const OptionTable<DecoderOptions>& decoder_options() {
   return table;
 }
 
-// What the package adds around a Decoder: the outputs that its vectorised
-// pushes polled, until the caller takes them. One call at a time: the GIL
-// is released inside calls.
+// One stream's place in a decoder's session: each push loads that block's
+// samples (the recording input over them) and records what the Decoder
+// said to each.
+class BlockSlot final : public online::Input {
+ public:
+  explicit BlockSlot(online::StreamRole role) : role_(role), name_(std::string("push:") + online::role_name(role)) {}
+  void load(std::unique_ptr<online::Input> samples, std::vector<std::uint8_t>* log) {
+    samples_ = std::move(samples);
+    log_ = log;
+  }
+  void clear() noexcept {
+    samples_.reset();
+    log_ = nullptr;
+  }
+  online::StreamRole role() const noexcept override { return role_; }
+  const std::string& name() const noexcept override { return name_; }
+  bool empty() const noexcept override { return !samples_ || samples_->empty(); }
+  double front_t() const noexcept override { return samples_->front_t(); }
+  bool ended() const noexcept override { return empty(); }  // a block never waits for more
+  online::Pushed push_front(Decoder& d) noexcept override {
+    const online::Pushed p = samples_->push_front(d);
+    if (log_) log_->push_back(std::uint8_t(p.admission));  // reserved for every sample: no allocation
+    return p;
+  }
+
+ private:
+  online::StreamRole role_;
+  std::string name_;
+  std::unique_ptr<online::Input> samples_;
+  std::vector<std::uint8_t>* log_ = nullptr;
+};
+
+// What the package adds around a Decoder: a session whose merge the pushes
+// go through (kept from push to push, as a live one), and the outputs it
+// polled, until the caller takes them. One call at a time: the GIL is
+// released inside calls.
 struct PyDecoder {
-  explicit PyDecoder(Decoder d) : decoder(std::move(d)), columns(decoder::output_columns(decoder.class_names())) {}
+  explicit PyDecoder(Decoder d)
+      : decoder(std::move(d)),
+        columns(decoder::output_columns(decoder.class_names())),
+        sink([this](const DecoderOutput& o, const online::CommandContext&) { pending.push_back(o); }) {
+    new_session();
+  }
+  // A new session for the same decoder (after reset()).
+  void new_session() {
+    session.reset();
+    session = std::make_unique<online::Session>(decoder);
+    for (auto role : {online::StreamRole::emg, online::StreamRole::hand, online::StreamRole::forearm}) {
+      auto slot = std::make_unique<BlockSlot>(role);
+      slots[int(role)] = slot.get();
+      session->add_input(std::move(slot));
+    }
+    session->add_sink(sink);
+  }
+
   Decoder decoder;
   std::vector<std::string> columns;
   std::deque<DecoderOutput> pending;
+  online::CallbackSink sink;
+  std::unique_ptr<online::Session> session;  // after the decoder: destroyed before it
+  BlockSlot* slots[3] = {};
   std::mutex mutex;
 };
 
@@ -91,26 +144,6 @@ PyDecoder* make_decoder(const std::filesystem::path& model, const py::kwargs& kw
   py::gil_scoped_release unlocked;
   return new PyDecoder(Decoder::from_file(model, o));
 }
-
-// A merge input that records what the Decoder said to each of its samples.
-class AdmissionLog final : public online::Input {
- public:
-  AdmissionLog(std::unique_ptr<online::Input> inner, std::vector<std::uint8_t>& log) : inner_(std::move(inner)), log_(log) {}
-  online::StreamRole role() const noexcept override { return inner_->role(); }
-  const std::string& name() const noexcept override { return inner_->name(); }
-  bool empty() const noexcept override { return inner_->empty(); }
-  double front_t() const noexcept override { return inner_->front_t(); }
-  bool ended() const noexcept override { return inner_->ended(); }
-  online::Pushed push_front(Decoder& d) noexcept override {
-    const online::Pushed p = inner_->push_front(d);
-    log_.push_back(std::uint8_t(p.admission));  // reserved for every sample: no allocation
-    return p;
-  }
-
- private:
-  std::unique_ptr<online::Input> inner_;
-  std::vector<std::uint8_t>& log_;
-};
 
 // The rows of outputs as the columns of `midhmi decode`, by name.
 py::dict columns_of(const std::vector<std::string>& columns, const std::vector<double>& rows) {
@@ -139,17 +172,21 @@ py::dict push_block(PyDecoder& self, const io::Recording& block) {
   {
     py::gil_scoped_release unlocked;
     std::lock_guard lock(self.mutex);
-    online::Session session(self.decoder);
+    // The slots refer to this block's samples: emptied however the call ends.
+    struct Unload {
+      PyDecoder& d;
+      ~Unload() {
+        for (BlockSlot* slot : d.slots) slot->clear();
+      }
+    } unload{self};
     for (auto& in : online::recorded_inputs(block, self.decoder, "push")) {
-      auto& log = logs[int(in->role())];
-      log.reserve(in->role() == online::StreamRole::emg       ? block.emg->size()
-                  : in->role() == online::StreamRole::hand    ? block.imu_hand->size()
-                                                              : block.imu_forearm->size());
-      session.add_input(std::make_unique<AdmissionLog>(std::move(in), log));
+      const int role = int(in->role());
+      logs[role].reserve(role == int(online::StreamRole::emg)    ? block.emg->size()
+                         : role == int(online::StreamRole::hand) ? block.imu_hand->size()
+                                                                 : block.imu_forearm->size());
+      self.slots[role]->load(std::move(in), &logs[role]);
     }
-    online::CallbackSink sink([&](const DecoderOutput& o, const online::CommandContext&) { self.pending.push_back(o); });
-    session.add_sink(sink);
-    session.play(/*flush=*/false);
+    self.session->play(/*flush=*/false);
   }
   py::dict out;
   if (block.emg->size() > 0) out["emg"] = vector_array(logs[0]);
@@ -379,6 +416,7 @@ void bind_decoder(py::module_& m) {
               std::lock_guard lock(self.mutex);
               self.decoder.reset();
               self.pending.clear();
+              self.new_session();
               online::play_recording(self.decoder, r, [&](const DecoderOutput& o) { append_row(self, o, rows); }, source);
             }
             return columns_of(self.columns, rows);
@@ -393,6 +431,7 @@ void bind_decoder(py::module_& m) {
             std::lock_guard lock(self.mutex);
             self.decoder.reset();
             self.pending.clear();
+            self.new_session();
           },
           "A new session with the same model and options (statistics zeroed; no file is read).")
       .def(

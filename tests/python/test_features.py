@@ -162,3 +162,17 @@ def test_classifier_errors_name_the_argument(rng):
         midhmi.KnnClassifier(k=0)
     with pytest.raises(midhmi.ConfigError, match="predict"):
         midhmi.KnnClassifier().predict(X)
+
+
+def test_the_libemg_mapping_of_docs_python_md(windows):
+    """LibEMG's definitions (its FeatureExtractor, written out here): MAV, RMS, WL equal; ZC without a
+    threshold is midhmi's ZC at threshold 0; SSC_threshold is ssc_threshold; VAR divides by T, midhmi's by T - 1."""
+    x = windows.astype(np.float64)
+    sign_steps = np.diff(np.sign(x), axis=2)
+    libemg_zc = ((sign_steps == 2) | (sign_steps == -2)).sum(axis=2)
+    assert np.array_equal(midhmi.feature("ZC", windows, threshold=0.0), libemg_zc)
+    libemg_ssc = ((x[..., 1:-1] - x[..., :-2]) * (x[..., 1:-1] - x[..., 2:]) >= SSC).sum(axis=2)
+    assert np.array_equal(midhmi.feature("SSC", windows, threshold=SSC), libemg_ssc)
+    t = windows.shape[2]
+    np.testing.assert_allclose(midhmi.feature("VAR", windows) * (t - 1) / t, np.var(x, axis=2), rtol=1e-12)
+    np.testing.assert_allclose(midhmi.feature("MAV", windows), np.mean(np.abs(x), 2), rtol=1e-12)
