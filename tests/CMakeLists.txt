@@ -46,7 +46,7 @@ add_test(NAME consumer_find_package
     -DBINARY_DIR=${PROJECT_BINARY_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
-set_tests_properties(consumer_find_package PROPERTIES LABELS install TIMEOUT 600)
+set_tests_properties(consumer_find_package PROPERTIES LABELS install TIMEOUT 600 RESOURCE_LOCK build_install)
 
 # midhmi.torch (python/midhmi/torch) against the C++ side: strict loading of trained and
 # default model files, outputs against `midhmi infer`. Debian's interpreter

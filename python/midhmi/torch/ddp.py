@@ -267,9 +267,10 @@ def train_ddp(train=None, validation=None, test=None, data=None, out=None, *, ep
                 if len(seqs) == 0:
                     raise midhmi.InputError("mcf.%s: no training data for gesture '%s' (no run of %d consecutive windows of it)"
                                             % (name, name, sequence))
-                val_seqs = s.sequences("validation", g, sequence) if va is not tr else seqs
+                # Selection on the validation split's sequences, or (as `midhmi train`) the training ones without any.
+                val_split, val_seqs = (va, s.sequences("validation", g, sequence)) if va is not tr else (tr, seqs)
                 if len(val_seqs) == 0:
-                    val_seqs = seqs
+                    val_split, val_seqs = tr, seqs
                 targets = tr.force[torch.as_tensor(seqs, device=world.device)].double()
                 mean, scale = float(targets.mean()), max(1.0, float(targets.std(unbiased=False)))
                 torch.manual_seed(seed + 1 + g)
@@ -287,7 +288,7 @@ def train_ddp(train=None, validation=None, test=None, data=None, out=None, *, ep
                     return (((pred - tr.force[w]) / scale) ** 2).mean()
 
                 report["mcf." + name] = _fit(world, mcf, force_epochs, lr, min_lr, clip_norm, seed, len(seqs), force_batch, 1,
-                                             mcf_loss, lambda mcf=mcf, v=val_seqs: _r2(world, mcf, va, v), "mcf." + name,
+                                             mcf_loss, lambda mcf=mcf, sp=val_split, v=val_seqs: _r2(world, mcf, sp, v), "mcf." + name,
                                              log if world.rank == 0 else None)
                 networks["mcf." + name] = mcf
 
