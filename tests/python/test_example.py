@@ -4,14 +4,15 @@ import os
 import subprocess
 import sys
 
-import pytest
+import midhmi
 
 EXAMPLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "python", "decode_and_plot.py")
 
 
 def test_the_example_runs_as_written(armband_session, tmp_path):
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(os.path.abspath(midhmi.__file__))))
     done = subprocess.run([sys.executable, EXAMPLE, armband_session, "--out", str(tmp_path / "plots")], capture_output=True,
-                          text=True, timeout=300)
+                          text=True, timeout=300, env=env, cwd=str(tmp_path))
     assert done.returncode == 0, done.stderr
     for line in ("decoded ", "gesture CA", "q_offset", "HTD + LDA"):
         assert line in done.stdout, done.stdout
