@@ -2,18 +2,21 @@
 # Installs the Debian packages midhmi needs, only those that are missing.
 # Idempotent and silent when everything is present. Usage:
 #   scripts/install-deps.sh            build and test dependencies
-#   scripts/install-deps.sh --python   also Debian's PyTorch (fixtures, torch comparison)
+#   scripts/install-deps.sh --python   also Debian's PyTorch (fixtures, torch comparison, midhmi.torch.ddp)
 #   scripts/install-deps.sh --browser  also Chromium (the report's browser test)
 #   scripts/install-deps.sh --fuzz     also clang's sanitizer and libFuzzer runtimes
 #   scripts/install-deps.sh --fastdds  also Fast DDS (test_ros2's interoperation test with ROS 2's default DDS)
 set -euo pipefail
 
+# python3-dev, pybind11-dev, python3-numpy and python3-pytest: the Python
+# package midhmi (docs/python.md) and its tests.
 packages=(build-essential cmake pkg-config libeigen3-dev libceres-dev nlohmann-json3-dev
           libhdf5-dev libsodium-dev libgtest-dev libgmock-dev libbenchmark-dev
-          cyclonedds-dev cyclonedds-tools)  # ROS 2 topics: Cyclone DDS and its idlc
+          cyclonedds-dev cyclonedds-tools  # ROS 2 topics: Cyclone DDS and its idlc
+          python3-dev pybind11-dev python3-numpy python3-pytest)
 for arg in "$@"; do
   case "$arg" in
-    --python)  packages+=(python3-torch python3-numpy python3-h5py) ;;
+    --python)  packages+=(python3-torch python3-h5py) ;;
     --browser) packages+=(chromium) ;;
     --fuzz)    packages+=(clang libclang-rt-14-dev) ;;
     --fastdds) packages+=(libfastrtps-dev) ;;

@@ -34,7 +34,7 @@ int run_eval_online(int argc, char** argv) {
       .option("people", "N", "people per seed", "5")
       .option("first-subject", "ID", "the first person's id (the default models saw 1-4 of other seeds)", "11")
       .option("seeds", "N,N,...", "simulation seeds: the same people differ with each", "4242,4343");
-  add_simulation_options(args, {.seed = "0", .grasp_s = "8", .rest_s = "3", .repetitions = "2", .seed_help = "(unused: see --seeds)"});
+  add_simulation_options(args, {.grasp_s = "8", .rest_s = "3", .repetitions = "2", .one_seed = false});
   args.option("force-policies", "P,P,...", "force policies to compare (latch, settled, continuous, smoothed)", "")
       .option("estimators", "E,E,...", "position estimators to compare (soft-zupt, ekf)", "")
       .option("json", "FILE.json", "every session's metrics and the summaries")

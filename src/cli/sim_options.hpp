@@ -13,12 +13,13 @@ struct SimulationDefaults {
   const char* rest_s = "3";
   const char* repetitions = "1";
   const char* seed_help = "the same seed gives byte-identical files";
+  bool one_seed = true;  ///< false: the command takes its seeds otherwise (no --seed)
 };
 
-/// Declares --profile, --seed, --grasp-s, --rest-s, --repetitions.
+/// Declares --profile, --seed (where `one_seed`), --grasp-s, --rest-s, --repetitions.
 void add_simulation_options(Args& args, const SimulationDefaults& defaults);
 
-/// UsageError naming the option out of range.
+/// UsageError naming the option out of range. Without --seed, the simulator's default seed.
 sim::SimulationOptions simulation_options(const Args& args);
 
 }  // namespace midhmi::cli
