@@ -46,6 +46,10 @@ struct ModelMetadata;
 
 struct DecoderOptions {
   int debounce_windows = 3;                       ///< the paper's 3 consecutive windows
+  /// The gesture decision (the debounce's input) is the arg-max of the mean
+  /// probabilities of this many windows (decoder/probability_average.hpp);
+  /// 1: each window's own arg-max, the paper's.
+  int probability_windows = 1;
   /// What the grip command does with MCF-Net's estimates (decoder/force_policy.hpp).
   decoder::ForcePolicyParams force = {.policy = decoder::ForcePolicy::latch};
   double watchdog_s = 0.1;                        ///< a needed stream silent longer than this: hold

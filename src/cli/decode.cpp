@@ -7,6 +7,7 @@
 #include "args.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "midhmi/core/number_format.hpp"
 #include "midhmi/decoder/output_columns.hpp"
 #include "midhmi/eval/decode_metrics.hpp"
 #include "midhmi/io/csv.hpp"
@@ -19,7 +20,14 @@ namespace midhmi::cli {
 DecoderOptions decoder_options(const Args& args) {
   DecoderOptions o;
   o.debounce_windows = int(args.get_int("debounce"));
+  o.probability_windows = int(args.get_int("probability-windows"));
+  if (o.probability_windows < 1 || o.probability_windows > 64)
+    throw UsageError("--probability-windows: " + std::to_string(o.probability_windows) + " is not 1 to 64 windows");
   o.force.policy = decoder::parse_force_policy(args.get_choice("force-policy", {"latch", "settled", "continuous", "smoothed"}));
+  o.force.latch_windows = int(args.get_int("latch-windows"));
+  o.force.smoothing_windows = args.get_double("smoothing-windows");
+  if (o.force.latch_windows < 1) throw UsageError("--latch-windows must be at least 1");
+  if (!(o.force.smoothing_windows >= 1)) throw UsageError("--smoothing-windows must be at least 1");
   o.pose_estimator = parse_estimator_kind(args.get_choice("estimator", {"soft-zupt", "ekf"}));
   if (const std::string detector = args.get_choice("detector", {"auto", "mlp", "shoe", "ared", "mav"}); detector != "auto")
     o.pose_detector = parse_detector_kind(detector);
@@ -29,16 +37,23 @@ DecoderOptions decoder_options(const Args& args) {
   return o;
 }
 
+// The defaults shown are DecoderOptions' own, so that the command line
+// and a program that links the Decoder start from the same choices.
 void add_decoder_options(Args& args) {
-  args.option("debounce", "N", "windows of the same prediction before a gesture changes", "3")
+  const DecoderOptions d;
+  args.option("debounce", "N", "windows of the same prediction before a gesture changes", std::to_string(d.debounce_windows))
+      .option("probability-windows", "N", "the gesture decision is the arg-max of the mean probabilities of this many windows (1: each window's own)",
+              std::to_string(d.probability_windows))
       .option("force-policy", "latch|settled|continuous|smoothed",
               "the grip command: the paper's latch (the first windows' mean, held), the settled estimate held, every estimate, or "
               "their moving average (docs/decoder.md)",
-              "latch")
-      .option("estimator", "soft-zupt|ekf", "hand position estimator", "soft-zupt")
+              std::string(decoder::to_string(d.force.policy)))
+      .option("latch-windows", "N", "latch: estimates averaged before the command is held", std::to_string(d.force.latch_windows))
+      .option("smoothing-windows", "N", "smoothed: the moving average's time constant, in windows", format_number(d.force.smoothing_windows))
+      .option("estimator", "soft-zupt|ekf", "hand position estimator (soft-zupt: the paper's)", std::string(to_string(d.pose_estimator)))
       .option("detector", "auto|mlp|shoe|ared|mav", "stationarity detector (auto: the model's MLP if it has one)", "auto")
-      .option("watchdog", "SECONDS", "a needed stream silent longer than this makes the command hold", "0.1")
-      .option("max-speed", "M_S", "the command's translation limit", "1.0")
+      .option("watchdog", "SECONDS", "a needed stream silent longer than this makes the command hold", format_number(d.watchdog_s))
+      .option("max-speed", "M_S", "the command's translation limit", format_number(d.max_speed_m_s))
       .option("q-offset", "W,X,Y,Z", "this session's world_q_imuworld (midhmi calibrate), in place of the model file's");
 }
 

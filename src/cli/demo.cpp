@@ -6,15 +6,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <optional>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "args.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "sim_options.hpp"
-#include "midhmi/calib/calibration.hpp"
 #include "midhmi/core/statistics.hpp"
 #include "midhmi/eval/decode_metrics.hpp"
+#include "midhmi/eval/online_evaluation.hpp"
+#include "midhmi/eval/session_calibration.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi/models/default_model.hpp"
 #include "midhmi/models/model_file.hpp"
@@ -52,16 +56,6 @@ report::DecodedSession decoded_session(const std::vector<std::string>& classes, 
   return s;
 }
 
-calib::OrientationSeries series(const std::vector<double>& t, const io::Rows<double>& q, double until_s) {
-  calib::OrientationSeries s;
-  for (std::size_t k = 0; k < t.size() && t[k] - t.front() <= until_s; ++k) {
-    const auto i = Eigen::Index(k);
-    s.t.push_back(t[k]);
-    s.q.push_back(Quatd::from_wxyz(q(i, 0), q(i, 1), q(i, 2), q(i, 3)));
-  }
-  return s;
-}
-
 std::string pct(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.1f %%", 100 * v);
@@ -71,6 +65,15 @@ std::string num(double v, const char* fmt) {
   char b[48];
   std::snprintf(b, sizeof b, fmt, v);
   return b;
+}
+
+// "R2 | RMSE" of a fit, "- | -" without windows to score.
+std::string fit(const eval::ForceFit& f) {
+  return (f.windows > 1 ? num(f.r2, "%.2f") : std::string("-")) + " | " + (f.windows > 0 ? num(f.rmse, "%.2f N") : std::string("-"));
+}
+std::string fit(const std::map<std::string, eval::ForceFit>& fits, const std::string& grasp) {
+  const auto f = fits.find(grasp);
+  return f == fits.end() ? std::string("- | -") : fit(f->second);
 }
 
 void print_table(std::ostream& os, const eval::DecodeMetrics& m, const std::vector<std::string>& classes, double session_s,
@@ -83,27 +86,29 @@ void print_table(std::ostream& os, const eval::DecodeMetrics& m, const std::vect
      << m.transitions << " | " << num(1000 * m.median_delay_s, "%.0f ms") << " |\n";
   os << "\n## Grasps: online success (debounced gesture within " << num(m.grasp_onset_s, "%.1f")
      << " s of the onset, held to the release), and force\n\n"
-     << "| grasp | success | force R2 | force RMSE |\n|---|---:|---:|---:|\n";
+     << "| grasp | success | grip command R2 | grip command RMSE | estimate R2 | estimate RMSE |\n|---|---:|---:|---:|---:|---:|\n";
   int attempts = 0, successes = 0;
   for (const auto& c : classes) {
     const auto g = m.grasp_success.find(c);
     if (g == m.grasp_success.end()) continue;
     attempts += g->second.attempts;
     successes += g->second.successes;
-    const auto f = m.force.find(c);
-    os << "| " << c << " | " << g->second.successes << " / " << g->second.attempts << " | "
-       << (f != m.force.end() && f->second.windows > 1 ? num(f->second.r2, "%.2f") : std::string("-")) << " | "
-       << (f != m.force.end() && f->second.windows > 0 ? num(f->second.rmse, "%.2f N") : std::string("-")) << " |\n";
+    os << "| " << c << " | " << g->second.successes << " / " << g->second.attempts << " | " << fit(m.grip, c) << " | "
+       << fit(m.force, c) << " |\n";
   }
-  os << "| all | " << successes << " / " << attempts << " | " << num(m.force_all.r2, "%.2f") << " | "
-     << num(m.force_all.rmse, "%.2f N") << " |\n";
+  os << "| all | " << successes << " / " << attempts << " | " << fit(m.grip_all) << " | " << fit(m.force_all) << " |\n";
+  if (m.held_s > 0)
+    os << "\nWhile a grasp is held the grip command changes " << num(m.grip_changes_per_s, "%.1f") << " times per second (jerk "
+       << num(m.grip_jerk_rms, "%.0f") << " N/s^3 RMS); over the whole session it reaches R2 " << num(m.grip_session.r2, "%.2f")
+       << " against the force sensor.\n";
   os << "\n## Hand pose against motion capture (" << m.pose_samples << " windows)\n\n"
-     << "| position estimator | position RMSE | drift | orientation error (mean) | orientation error (p95) |\n"
-     << "|---|---:|---:|---:|---:|\n";
+     << "| position estimator | position RMSE | drift | position target RMSE | orientation error (mean) | orientation error (p95) |\n"
+     << "|---|---:|---:|---:|---:|---:|\n";
   for (const auto& [name, p] : {std::pair<std::string, const eval::DecodeMetrics*>{estimator + " (this decode)", &m},
                                 std::pair<std::string, const eval::DecodeMetrics*>{other_estimator, &other}})
     os << "| " << name << " | " << num(100 * p->position_rmse_m, "%.1f cm") << " | "
-       << num(100 * p->position_drift_m_per_min, "%.1f cm/min") << " | " << num(p->orientation_error_deg, "%.1f deg") << " | "
+       << num(100 * p->position_drift_m_per_min, "%.1f cm/min") << " | " << num(100 * p->target_rmse_m, "%.1f cm") << " | "
+       << num(p->orientation_error_deg, "%.1f deg") << " | "
        << num(p->orientation_p95_deg, "%.1f deg") << " |\n";
   double total_us = 0;
   for (double c : cost_us) total_us += c;
@@ -115,6 +120,20 @@ void print_table(std::ostream& os, const eval::DecodeMetrics& m, const std::vect
      << num(session_s, "%.0f s") << ")\n";
 }
 
+// The model's multi-subject evaluation (M.online.json beside
+// M.safetensors, from `midhmi eval-online --json`), if it has one.
+std::optional<std::pair<std::filesystem::path, nlohmann::json>> stored_online_evaluation(const std::filesystem::path& model) {
+  std::filesystem::path p = model;
+  p.replace_extension(".online.json");
+  std::ifstream in(p);
+  if (!in) return std::nullopt;
+  try {
+    return std::pair{p, nlohmann::json::parse(in)};
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(p.string() + ": not JSON (" + e.what() + ")");
+  }
+}
+
 }  // namespace
 
 int run_demo(int argc, char** argv) {
@@ -123,7 +142,7 @@ int run_demo(int argc, char** argv) {
             "by sample), prints the results and writes the report page.");
   args.option("model", "M.safetensors", "the model (default: the shipped default model of the profile)")
       .option("out", "DIR", "where the report goes (DIR/index.html)", "demo-report")
-      .option("subject", "ID", "the simulated subject (the default models saw subjects 1-4)", "9");
+      .option("subject", "ID", "the simulated subject (of the demo's seed: the default models were trained on other people, seeds 101 and 102)", "9");
   add_simulation_options(args, {.seed = "909", .grasp_s = "10", .rest_s = "3", .repetitions = "2",
                                 .seed_help = "the simulation seed (the default models used 101 and 102)"});
   args.option("save-recording", "R.h5", "also write the simulated session (e.g. for midhmi decode or report)");
@@ -138,16 +157,13 @@ int run_demo(int argc, char** argv) {
   const auto model = args.get_optional("model") ? std::filesystem::path(args.get("model"))
                                                 : models::default_model_for(r.emg->channels());
   DecoderOptions dopt = decoder_options(args);
-  if (!dopt.q_offset && r.imu_hand && r.mocap) {
+  if (!dopt.q_offset) {
     // The session's calibration, as a user makes it before teleoperating:
     // q_offset from the first 30 s of hand IMU and motion-capture orientations.
-    const calib::OrientationSeries imu = series(r.imu_hand->t, r.imu_hand->quat, 30.0);
-    const calib::OrientationSeries mocap = series(r.mocap->t, r.mocap->quat, 30.0);
-    const auto rep = calib::calibrate(imu, mocap);
-    dopt.q_offset = rep.q_offset;
-    std::cerr << "midhmi demo: q_offset calibrated on the first 30 s: " << num(rep.q_offset.w(), "%.4f") << ", "
-              << num(rep.q_offset.x(), "%.4f") << ", " << num(rep.q_offset.y(), "%.4f") << ", " << num(rep.q_offset.z(), "%.4f")
-              << "\n";
+    dopt.q_offset = eval::session_q_offset(r, 30.0);
+    if (const auto& q = dopt.q_offset)
+      std::cerr << "midhmi demo: q_offset calibrated on the first 30 s: " << num(q->w(), "%.4f") << ", " << num(q->x(), "%.4f")
+                << ", " << num(q->y(), "%.4f") << ", " << num(q->z(), "%.4f") << "\n";
   }
   Decoder d = Decoder::from_file(model, dopt);
   const auto& w = d.metadata().window;
@@ -185,11 +201,23 @@ int run_demo(int argc, char** argv) {
   print_table(std::cout, metrics, d.class_names(), session_s, cost_us, double(w.step) / w.rate_hz, std::string(to_string(dopt.pose_estimator)),
               std::string(to_string(other_opt.pose_estimator)), other_metrics);
 
+  // The same figures over many people the model never saw, as measured
+  // when the model was made (`make default-models` runs midhmi eval-online):
+  // one session is one draw.
+  if (auto stored = stored_online_evaluation(model)) {
+    const auto& [path, j] = *stored;
+    std::cout << "\n## The same over " << j.value("description", std::string("unseen simulated people")) << " ("
+              << path.filename().string() << ")\n\n"
+              << eval::OnlineEvaluation::summaries_from_json(j, path.string()).markdown();
+  }
+
   report::ReportOptions ro;
   ro.title = "midhmi demo: simulated subject " + r.subject;
   ro.recording_name = "simulated session of subject " + r.subject;
   ro.window_length_s = w.length / w.rate_hz;
-  const std::string page = report::build_report(r, decoded_session(d.class_names(), kept), metrics, ro);
+  ro.decoded_name = std::string(to_string(dopt.pose_estimator));
+  const std::string page = report::build_report(r, decoded_session(d.class_names(), kept), metrics, ro,
+                                                {{std::string(to_string(other_opt.pose_estimator)), decoded_session(d.class_names(), other_kept)}});
   const std::filesystem::path out_dir = args.get("out");
   std::filesystem::create_directories(out_dir);
   OutputFile out((out_dir / "index.html").string());

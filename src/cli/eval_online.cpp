@@ -32,7 +32,7 @@ int run_eval_online(int argc, char** argv) {
             "grip command and the position target, their smoothness) as mean ± sd over the sessions.");
   args.option("model", "M.safetensors", "the model (default: the shipped default model of the profile)")
       .option("people", "N", "people per seed", "5")
-      .option("first-subject", "ID", "the first person's id (the default models saw 1-4 of other seeds)", "11")
+      .option("first-subject", "ID", "the first person's id (the default models saw other people: other seeds)", "11")
       .option("seeds", "N,N,...", "simulation seeds: the same people differ with each", "4242,4343");
   add_simulation_options(args, {.grasp_s = "8", .rest_s = "3", .repetitions = "2", .one_seed = false});
   args.option("force-policies", "P,P,...", "force policies to compare (latch, settled, continuous, smoothed)", "")
@@ -70,8 +70,7 @@ int run_eval_online(int argc, char** argv) {
     std::cerr << "\rmidhmi eval-online: " << done << " / " << total << " decodes" << std::flush;
   });
   std::cerr << "\n";
-  const std::string md = "# midhmi eval-online: " + std::to_string(o.people * int(o.seeds.size())) + " unseen simulated people, " +
-                         model.filename().string() + "\n\n" + e.markdown();
+  const std::string md = "# midhmi eval-online: " + model.filename().string() + ", " + e.description + "\n\n" + e.markdown();
   std::cout << md;
   if (auto path = args.get_optional("markdown")) {
     OutputFile f(*path);

@@ -54,6 +54,9 @@ int run_report(int argc, char** argv) {
       .option("model", "M.safetensors", "the model that decoded: its window length, and a check of its class names")
       .option("window", "SECONDS", "the model's window length, without --model (a window is scored at its centre)", "0.075")
       .option("title", "TEXT", "the page's title", "midhmi decoding report")
+      .option("name", "TEXT", "the decoding's label in the trajectory plots", "decoded")
+      .option("compare", "NAME=DECODED.csv,...", "other decodings of the recording whose hand paths the trajectory plots add "
+                                                "(e.g. ekf=ekf.csv: the other position estimator)")
       .option("max-points", "N", "points per plotted time series (longer series are downsampled)", "1600");
   args.epilog(
       "Plots (svg ids): plot-gesture-timeline, plot-force, plot-trajectory-xy, plot-trajectory-xz,\n"
@@ -75,8 +78,16 @@ int run_report(int argc, char** argv) {
   if (!(o.window_length_s > 0) || o.window_length_s > 10)
     throw UsageError("--window: " + report::format_value(o.window_length_s) + " s is not a window length (0 to 10 s)");
   report::check_matches(recording, decoded, o);
+  o.decoded_name = args.get("name");
+  std::vector<report::ComparedDecoding> compared;
+  for (const std::string& item : args.get_list("compare")) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+      throw UsageError("--compare: '" + item + "' is not NAME=DECODED.csv");
+    compared.push_back({item.substr(0, eq), report::read_decoded(item.substr(eq + 1))});
+  }
   const auto metrics = eval::decode_metrics(recording, decoded.windows(), decoded.classes, o.window_length_s);
-  const std::string page = report::build_report(recording, decoded, metrics, o);
+  const std::string page = report::build_report(recording, decoded, metrics, o, compared);
 
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);

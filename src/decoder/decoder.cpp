@@ -6,6 +6,7 @@
 
 #include "midhmi/core/ring_buffer.hpp"
 #include "midhmi/decoder/debouncer.hpp"
+#include "midhmi/decoder/probability_average.hpp"
 #include "midhmi/models/model_file.hpp"
 #include "midhmi/pose/pose_factory.hpp"
 #include "midhmi/signal/session_aligner.hpp"
@@ -87,6 +88,7 @@ struct Decoder::Impl {
   nn::Mat<float> emg_window, wrist_window;
   nn::Vec<float> logits;
   decoder::Debouncer debounce;
+  decoder::ProbabilityAverage average;
   decoder::ForceCommand latch;
   double force_estimate = 0;
 
@@ -129,6 +131,7 @@ struct Decoder::Impl {
     emg_window.resize(channels, length);
     wrist_window.resize(4, length);
     logits.resize(Eigen::Index(classes.size()));
+    average = decoder::ProbabilityAverage(int(classes.size()), o.probability_windows);
     adf->prepare(length);
     next_window_end = length;
 
@@ -196,8 +199,14 @@ struct Decoder::Impl {
       Eigen::Index arg = 0;
       logits.maxCoeff(&arg);
       out.predicted = int(arg);
+      int decision = out.predicted;
+      if (average.windows() > 1) {
+        Eigen::Index mean_arg = 0;
+        average.update(out.probabilities).maxCoeff(&mean_arg);
+        decision = int(mean_arg);
+      }
       const int before = debounce.current();
-      const int g = debounce.update(out.predicted);
+      const int g = debounce.update(decision);
       if (g != before) {
         latch.transition();
         if (models::McfNet<float>* net = mcf_by_class[std::size_t(g)]) net->reset_state();
@@ -290,6 +299,7 @@ struct Decoder::Impl {
     next_window_end = length;
     last_emg_t = last_hand_t = last_fore_t = -1e300;
     debounce = decoder::Debouncer(o.debounce_windows);
+    average.reset();
     latch = decoder::ForceCommand(o.force);
     for (models::McfNet<float>* net : mcf_by_class)
       if (net) net->reset_state();

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/number_format.hpp"
 #include "midhmi/eval/session_calibration.hpp"
 #include "midhmi/models/model_file.hpp"
 #include "midhmi/online/recording_player.hpp"
@@ -84,6 +85,10 @@ OnlineEvaluation evaluate_online(const std::filesystem::path& model, const Onlin
   if (o.variants.empty()) throw ConfigError("the online evaluation needs at least one way of decoding");
   if (o.people < 1 || o.seeds.empty()) throw ConfigError("the online evaluation needs at least one person and one seed");
   OnlineEvaluation e;
+  e.description = std::to_string(o.people * int(o.seeds.size())) + " unseen simulated people (S" + std::to_string(o.first_subject) +
+                  "-S" + std::to_string(o.first_subject + o.people - 1) + ", seeds";
+  for (std::size_t k = 0; k < o.seeds.size(); ++k) e.description += (k ? ", " : " ") + std::to_string(o.seeds[k]);
+  e.description += "; " + std::to_string(o.simulation.plan.repetitions) + " x " + format_number(o.simulation.plan.grasp_s) + " s grasps)";
   (void)models::Model<float>::load(model);  // fails here, before any simulation, when the file cannot be read
   const int total = int(o.seeds.size()) * o.people * int(o.variants.size());
   int done = 0;
@@ -134,7 +139,8 @@ OnlineEvaluation evaluate_online(const std::filesystem::path& model, const Onlin
 
 nlohmann::json OnlineEvaluation::to_json() const {
   const auto spread_json = [](const Spread& s) { return nlohmann::json{{"mean", s.mean}, {"sd", s.sd}, {"n", s.n}}; };
-  nlohmann::json j = {{"classes", classes}, {"variants", nlohmann::json::array()}, {"sessions", nlohmann::json::array()}};
+  nlohmann::json j = {{"description", description}, {"classes", classes}, {"variants", nlohmann::json::array()},
+                      {"sessions", nlohmann::json::array()}};
   for (const auto& s : summaries) {
     nlohmann::json v = {{"name", s.variant}};
     for (const auto& [k, x] : s.figures) v["figures"][k] = spread_json(x);
@@ -145,6 +151,34 @@ nlohmann::json OnlineEvaluation::to_json() const {
   }
   for (const auto& sc : sessions) j["sessions"].push_back({{"seed", sc.seed}, {"subject", sc.subject}, {"variant", sc.variant}, {"metrics", sc.metrics.to_json()}});
   return j;
+}
+
+OnlineEvaluation OnlineEvaluation::summaries_from_json(const nlohmann::json& j, const std::string& source) {
+  OnlineEvaluation e;
+  try {
+    e.classes = j.at("classes").get<std::vector<std::string>>();
+    e.description = j.value("description", std::string());
+    const auto spread = [](const nlohmann::json& x) { return Spread{x.at("mean").get<double>(), x.at("sd").get<double>(), x.at("n").get<long>()}; };
+    for (const auto& v : j.at("variants")) {
+      VariantSummary s;
+      s.variant = v.at("name").get<std::string>();
+      // Each map is optional (a variant without force has no grip_R2).
+      const auto each = [&v](const char* key, const auto& f) {
+        if (const auto it = v.find(key); it != v.end())
+          for (auto m = it->begin(); m != it->end(); ++m) f(m.key(), m.value());
+      };
+      each("figures", [&](const std::string& k, const nlohmann::json& x) { s.figures[k] = spread(x); });
+      each("grasp_success", [&](const std::string& g, const nlohmann::json& x) {
+        s.grasp_success[g] = {x.at("successes").get<long>(), x.at("attempts").get<long>()};
+      });
+      each("grip_R2", [&](const std::string& g, const nlohmann::json& x) { s.grip_r2[g] = spread(x); });
+      each("estimate_R2", [&](const std::string& g, const nlohmann::json& x) { s.estimate_r2[g] = spread(x); });
+      e.summaries.push_back(std::move(s));
+    }
+  } catch (const nlohmann::json::exception& ex) {
+    throw InputError(source + ": not an eval-online summary (" + ex.what() + ")");
+  }
+  return e;
 }
 
 std::string OnlineEvaluation::markdown() const {

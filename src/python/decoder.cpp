@@ -39,6 +39,7 @@ const OptionTable<DecoderOptions>& decoder_options() {
   using O = DecoderOptions;
   static const OptionTable<O> table = {
       field("debounce_windows", &O::debounce_windows, "windows of the same prediction before the gesture changes"),
+      field("probability_windows", &O::probability_windows, "the decision is the arg-max of the mean probabilities of this many windows"),
       {"force_policy",
        [](O& o, py::handle v) { o.force.policy = decoder::parse_force_policy(option_value<std::string>(v, "force_policy")); },
        [](const O& o) { return py::cast(std::string(decoder::to_string(o.force.policy))); },

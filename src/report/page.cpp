@@ -87,21 +87,35 @@ std::string metrics_section(const io::Recording& r, const DecodedSession& d, con
                                                format_fixed(1000 * m.median_delay_s, 0) + " ms");
   }
   const bool force = r.force && m.force_all.windows > 0;
-  row("grasp force R2, all grasps", force ? format_fixed(m.force_all.r2, 3) : r.force ? "n/a (no grasp window decoded right)" : "n/a (no force sensor)");
-  row("grasp force RMSE, all grasps", force ? format_fixed(m.force_all.rmse, 2) + " N" : "n/a");
+  const std::string no_force = r.force ? "n/a (no grasp window decoded right)" : "n/a (no force sensor)";
+  row("force estimate R2 / RMSE, all grasps", force ? format_fixed(m.force_all.r2, 3) + " / " + format_fixed(m.force_all.rmse, 2) + " N" : no_force);
+  row("grip command R2 / RMSE, all grasps", force ? format_fixed(m.grip_all.r2, 3) + " / " + format_fixed(m.grip_all.rmse, 2) + " N" : no_force);
+  row("grip command R2 / RMSE, whole session", r.force && m.grip_session.windows > 0
+                                                   ? format_fixed(m.grip_session.r2, 3) + " / " + format_fixed(m.grip_session.rmse, 2) + " N"
+                                                   : "n/a (no force sensor)");
+  if (m.held_s > 0)
+    row("while a grasp is held: grip changes / s, grip jerk RMS", format_fixed(m.grip_changes_per_s, 2) + " / " +
+                                                                    format_fixed(m.grip_jerk_rms, 1) + " N/s^3");
   const bool pose = r.mocap && m.pose_samples > 0;
   const std::string no_pose = r.mocap ? "n/a (no valid decoded pose)" : "n/a (no motion capture)";
   row("position RMSE", pose ? format_fixed(100 * m.position_rmse_m, 2) + " cm" : no_pose);
   row("position drift", pose ? format_fixed(100 * m.position_drift_m_per_min, 2) + " cm/min" : no_pose);
+  row("position target RMSE / drift", pose ? format_fixed(100 * m.target_rmse_m, 2) + " cm / " +
+                                                 format_fixed(100 * m.target_drift_m_per_min, 2) + " cm/min"
+                                           : no_pose);
   row("orientation error, mean / p95", pose ? format_fixed(m.orientation_error_deg, 2) + " / " +
                                                   format_fixed(m.orientation_p95_deg, 2) + " deg"
                                             : no_pose);
   h += "</table>";
   if (!m.force.empty()) {
-    h += "<table id=\"force-table\"><tr><th>grasp</th><th>windows</th><th>R2</th><th>RMSE (N)</th></tr>";
-    for (const auto& [name, f] : m.force)
-      h += "<tr><td>" + escape_html(name) + "</td><td>" + std::to_string(f.windows) + "</td><td>" +
-           format_fixed(f.r2, 3) + "</td><td>" + format_fixed(f.rmse, 2) + "</td></tr>";
+    h += "<table id=\"force-table\"><tr><th>grasp</th><th>windows</th><th>estimate R2</th><th>estimate RMSE (N)</th>"
+         "<th>command R2</th><th>command RMSE (N)</th></tr>";
+    for (const auto& [name, f] : m.force) {
+      const auto g = m.grip.find(name);
+      h += "<tr><td>" + escape_html(name) + "</td><td>" + std::to_string(f.windows) + "</td><td>" + format_fixed(f.r2, 3) + "</td><td>" +
+           format_fixed(f.rmse, 2) + "</td><td>" + (g != m.grip.end() ? format_fixed(g->second.r2, 3) : "n/a") + "</td><td>" +
+           (g != m.grip.end() ? format_fixed(g->second.rmse, 2) : "n/a") + "</td></tr>";
+    }
     h += "</table>";
   }
   if (r.labels) {
@@ -184,60 +198,83 @@ std::string force_section(const io::Recording& r, const DecodedSession& d, const
   return h + "</section>";
 }
 
-std::string trajectory_section(const io::Recording& r, const DecodedSession& d, const ReportOptions& o) {
+// A decoding's valid hand positions in cm, as displacements from its
+// first valid pose, strided to at most `max_points`; a gap in the valid
+// outputs breaks the line (NaN) rather than bridging it.
+std::array<std::vector<double>, 3> decoded_path(const DecodedSession& d, std::size_t max_points) {
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d.pose_valid[i]) rows.push_back(i);
+  std::array<std::vector<double>, 3> e;
+  if (rows.empty()) return e;
+  const Eigen::Vector3d p0 = d.hand_position.row(Eigen::Index(rows.front())).transpose();
+  for (std::size_t k : stride_indices(rows.size(), max_points)) {
+    const std::size_t i = rows[k];
+    if (k > 0 && rows[k - 1] + 1 != i && !e[0].empty())
+      for (auto& v : e) v.push_back(kNaN);
+    for (int a = 0; a < 3; ++a) e[std::size_t(a)].push_back(100 * (d.hand_position(Eigen::Index(i), a) - p0[a]));
+  }
+  return e;
+}
+
+std::string trajectory_section(const io::Recording& r, const DecodedSession& d, const ReportOptions& o,
+                               const std::vector<ComparedDecoding>& compared) {
   std::string h = "<section id=\"trajectory\"><h2>Hand trajectory against motion capture</h2>";
   if (!r.mocap || r.mocap->size() == 0)
     return h + missing("missing-mocap", o.recording_name + " has no motion capture: there is no reference trajectory.") + "</section>";
-  // Both as displacements from the first valid decoded pose, with motion
-  // capture's taken at that same time: the decoder's world origin is its
-  // own, so only displacements compare (as in the metrics).
+  // Every path as displacements from its first valid decoded pose, with
+  // motion capture's taken at the main decoding's first: the decoder's world
+  // origin is its own, so only displacements compare (as in the metrics).
   std::optional<std::size_t> first;
   for (std::size_t i = 0; i < d.size() && !first; ++i)
     if (d.pose_valid[i]) first = i;
   const auto& mc = *r.mocap;
   double t0 = mc.t.front(), t1 = mc.t.back();
-  Eigen::Vector3d est0 = Eigen::Vector3d::Zero(), mocap0(mc.position(0, 0), mc.position(0, 1), mc.position(0, 2));
+  Eigen::Vector3d mocap0(mc.position(0, 0), mc.position(0, 1), mc.position(0, 2));
   if (first) {
     t0 = std::max(d.t[*first], mc.t.front());
     t1 = std::min(d.t.back(), mc.t.back());
-    est0 = d.hand_position.row(Eigen::Index(*first)).transpose();
     for (int a = 0; a < 3; ++a)
       if (const double v = interpolate(mc.t, mc.position, a, d.t[*first]); std::isfinite(v)) mocap0[a] = v;
   }
   std::vector<std::size_t> mocap_rows;
   for (std::size_t i = 0; i < mc.size(); ++i)
     if (mc.t[i] >= t0 && mc.t[i] <= t1) mocap_rows.push_back(i);
-  std::vector<std::size_t> est_rows;
-  for (std::size_t i = 0; i < d.size(); ++i)
-    if (d.pose_valid[i]) est_rows.push_back(i);
-  std::array<std::vector<double>, 3> m, e;
+  std::array<std::vector<double>, 3> m;
   for (std::size_t k : stride_indices(mocap_rows.size(), o.max_path_points))
     for (int a = 0; a < 3; ++a) m[std::size_t(a)].push_back(100 * (mc.position(Eigen::Index(mocap_rows[k]), a) - mocap0[a]));
-  // A gap in the valid outputs breaks the decoded line rather than bridging it.
-  for (std::size_t k : stride_indices(est_rows.size(), o.max_path_points)) {
-    const std::size_t i = est_rows[k];
-    if (k > 0 && est_rows[k - 1] + 1 != i && !e[0].empty())
-      for (auto& v : e) v.push_back(kNaN);
-    for (int a = 0; a < 3; ++a) e[std::size_t(a)].push_back(100 * (d.hand_position(Eigen::Index(i), a) - est0[a]));
-  }
-  h += "<p class=\"note\"><span style=\"color:#222\">&#9473;</span> motion capture &nbsp; <span style=\"color:" +
-       series_colour(3) + "\">&#9473;</span> decoded; a dot marks the start. Centimetres, the same scale on both axes.</p>";
+  struct Path {
+    std::string name, colour;
+    std::array<std::vector<double>, 3> xyz;
+  };
+  std::vector<Path> paths = {{o.decoded_name, series_colour(3), decoded_path(d, o.max_path_points)}};
+  for (std::size_t k = 0; k < compared.size(); ++k)
+    paths.push_back({compared[k].name, series_colour(int(4 + k)), decoded_path(compared[k].decoded, o.max_path_points)});
+
+  h += "<p class=\"note\"><span style=\"color:#222\">&#9473;</span> motion capture";
+  for (const auto& p : paths)
+    h += " &nbsp; <span style=\"color:" + p.colour + "\">&#9473;</span> " + escape_html(p.name);
+  h += "; a dot marks the start. Centimetres, the same scale on both axes.</p>";
   h += "<div class=\"views\">";
   const char* names[3] = {"x", "y", "z"};
   const int views[3][2] = {{0, 1}, {0, 2}, {1, 2}};
   for (const auto& v : views) {
     const std::string id = std::string("plot-trajectory-") + names[v[0]] + names[v[1]];
-    std::vector<Series> s(2);
+    std::vector<Series> s(1);
     s[0].name = "motion capture";
     s[0].x = m[std::size_t(v[0])];
     s[0].y = m[std::size_t(v[1])];
     s[0].colour = "#222222";
     s[0].mark_start = true;
-    s[1].name = "decoded";
-    s[1].x = e[std::size_t(v[0])];
-    s[1].y = e[std::size_t(v[1])];
-    s[1].colour = series_colour(3);
-    s[1].width = 1.2;
+    for (const auto& p : paths) {
+      Series e;
+      e.name = p.name;
+      e.x = p.xyz[std::size_t(v[0])];
+      e.y = p.xyz[std::size_t(v[1])];
+      e.colour = p.colour;
+      e.width = 1.2;
+      s.push_back(std::move(e));
+    }
     LinePlotOptions lo;
     lo.width = 310;
     lo.height = 300;
@@ -315,8 +352,9 @@ void check_matches(const io::Recording& r, const DecodedSession& d, const Report
 }
 
 std::string build_report(const io::Recording& r, const DecodedSession& d, const eval::DecodeMetrics& m,
-                         const ReportOptions& o) {
+                         const ReportOptions& o, const std::vector<ComparedDecoding>& compared) {
   if (d.size() == 0) throw InputError(d.source + ": no rows (the decode produced no window)");
+  for (const auto& c : compared) check_matches(r, c.decoded, o);
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + escape_html(o.title) +
                   "</title><style>" + kStyle + "</style></head><body>";
   h += "<h1>" + escape_html(o.title) + "</h1>";
@@ -334,7 +372,7 @@ std::string build_report(const io::Recording& r, const DecodedSession& d, const 
   h += metrics_section(r, d, m, o);
   h += timeline_section(r, d, o);
   h += force_section(r, d, o);
-  h += trajectory_section(r, d, o);
+  h += trajectory_section(r, d, o, compared);
   h += energy_section(r, o);
   h += confusion_section(r, m, o);
   h += "<footer class=\"note\"><p>Written by midhmi report " + escape_html(library_version()) + ".</p></footer></body></html>\n";

@@ -90,7 +90,9 @@ json per_recording(const std::vector<WindowRef>& windows, const std::vector<int>
   json out = json::object();
   for (const auto& source : order) {
     const auto& [right, total] = right_total[source];
-    out[source] = {{"CA", double(right) / double(total)}, {"windows", total}};
+    // By file name, as the model file's provenance names them: a metrics
+    // file does not carry the folders of the machine that wrote it.
+    out[std::filesystem::path(source).filename().string()] = {{"CA", double(right) / double(total)}, {"windows", total}};
   }
   return out;
 }

@@ -6,6 +6,7 @@
 #include "midhmi/decoder/clock_map.hpp"
 #include "midhmi/decoder/debouncer.hpp"
 #include "midhmi/decoder/force_policy.hpp"
+#include "midhmi/decoder/probability_average.hpp"
 
 namespace midhmi::decoder {
 namespace {
@@ -99,6 +100,23 @@ TEST(ClockMap, LearnsOffsetAndDriftThroughJitteredDelays) {
   EXPECT_GT(map.outliers(), 200);
   ClockMap fresh;
   EXPECT_EQ(fresh.to_session(3.5), 3.5);
+}
+
+TEST(ProbabilityAverage, MeansTheLastWindowsAndStartsAfresh) {
+  ProbabilityAverage avg(2, 3);
+  Eigen::VectorXf a(2), b(2);
+  a << 1.0f, 0.0f;
+  b << 0.0f, 1.0f;
+  EXPECT_FLOAT_EQ(avg.update(a)[0], 1.0f);                // one window so far
+  EXPECT_FLOAT_EQ(avg.update(b)[0], 0.5f);                // (1 + 0) / 2
+  EXPECT_FLOAT_EQ(avg.update(b)[0], 1.0f / 3.0f);         // (1 + 0 + 0) / 3
+  EXPECT_FLOAT_EQ(avg.update(b)[0], 0.0f);                // the first has left the three
+  EXPECT_FLOAT_EQ(avg.update(a)[1], 2.0f / 3.0f);
+  avg.reset();
+  EXPECT_FLOAT_EQ(avg.update(b)[1], 1.0f);
+  ProbabilityAverage own(2, 1);  // one window: its own probabilities
+  EXPECT_FLOAT_EQ(own.update(a)[0], 1.0f);
+  EXPECT_FLOAT_EQ(own.update(b)[0], 0.0f);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/eval/decode_metrics.hpp"
+#include "midhmi/report/colours.hpp"
 #include "midhmi/report/emg_energy.hpp"
 #include "midhmi/report/html.hpp"
 #include "midhmi/report/page.hpp"
@@ -68,12 +69,18 @@ TEST(ReportPage, MetricsTableShowsTheKnownErrors) {
   EXPECT_EQ(metric(b.page, "gesture CA, arg-max"), "100.0 %");
   EXPECT_EQ(metric(b.page, "gesture CA, debounced"), format_fixed(100.0 * double(n - 3) / double(n), 1) + " %");
   EXPECT_EQ(metric(b.page, "transitions (missed)"), "2 (0)");
-  EXPECT_EQ(metric(b.page, "grasp force RMSE, all grasps"), "0.50 N");
+  // The estimate is the sensor + 0.5 N; the command a constant 7 N.
+  EXPECT_EQ(metric(b.page, "force estimate R2 / RMSE, all grasps"), format_fixed(b.metrics.force_all.r2, 3) + " / 0.50 N");
+  EXPECT_EQ(metric(b.page, "grip command R2 / RMSE, all grasps"),
+            format_fixed(b.metrics.grip_all.r2, 3) + " / " + format_fixed(b.metrics.grip_all.rmse, 2) + " N");
+  EXPECT_GT(b.metrics.grip_all.rmse, 0.5) << "a constant command is further off than the estimate";
   EXPECT_EQ(metric(b.page, "position RMSE"), "0.00 cm");
   EXPECT_EQ(metric(b.page, "orientation error, mean / p95"), "0.00 / 0.00 deg");
   // Per grasp: CG only, over the windows decoded as CG.
   EXPECT_NE(b.page.find("<tr><td>CG</td><td>" + std::to_string(b.metrics.force.at("CG").windows) + "</td><td>" +
-                        format_fixed(b.metrics.force.at("CG").r2, 3) + "</td><td>0.50</td></tr>"),
+                        format_fixed(b.metrics.force.at("CG").r2, 3) + "</td><td>0.50</td><td>" +
+                        format_fixed(b.metrics.grip.at("CG").r2, 3) + "</td><td>" + format_fixed(b.metrics.grip.at("CG").rmse, 2) +
+                        "</td></tr>"),
             std::string::npos);
   EXPECT_GT(b.metrics.force.at("CG").r2, 0.9);
   // The confusion matrix: the late windows are CG decoded as rest.
@@ -134,7 +141,8 @@ TEST(ReportPage, SaysWhichStreamIsMissingInsteadOfPlottingIt) {
   EXPECT_NE(b.page.find("s1.h5 has no force stream"), std::string::npos);
   EXPECT_EQ(metric(b.page, "gesture CA, debounced"), "n/a (no labels)");
   EXPECT_EQ(metric(b.page, "position RMSE"), "n/a (no motion capture)");
-  EXPECT_EQ(metric(b.page, "grasp force R2, all grasps"), "n/a (no force sensor)");
+  EXPECT_EQ(metric(b.page, "force estimate R2 / RMSE, all grasps"), "n/a (no force sensor)");
+  EXPECT_EQ(metric(b.page, "grip command R2 / RMSE, whole session"), "n/a (no force sensor)");
 
   io::Recording no_emg = test::recording();
   no_emg.emg.reset();
@@ -171,6 +179,38 @@ TEST(ReportPage, RefusesADecodingOfAnotherSession) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("the windows run from 0.075 to"), std::string::npos) << e.what();
   }
+}
+
+// The section of the page from `id`'s element to the next section.
+std::string section(const std::string& page, const std::string& id) {
+  const auto at = page.find("<section id=\"" + id + "\"");
+  if (at == std::string::npos) return {};
+  return page.substr(at, page.find("</section>", at) - at);
+}
+
+TEST(ReportPage, TrajectoryPlotsDrawEveryComparedDecoding) {
+  const auto r = test::recording();
+  const auto d = test::decoded();
+  ReportOptions o;
+  o.recording_name = "s1.h5";
+  o.decoded_name = "soft-zupt";
+  const auto m = eval::decode_metrics(r, d.windows(), d.classes, o.window_length_s);
+  const std::string alone = section(build_report(r, d, m, o), "trajectory");
+  DecodedSession other = d;
+  other.hand_position *= 2.0;  // another path of the same session
+  const std::string both = section(build_report(r, d, m, o, {{"ekf", other}}), "trajectory");
+  // One more line in each of the three views, in its own colour, named in the legend.
+  const std::string compared_line = "stroke=\"" + series_colour(4) + "\"";
+  EXPECT_EQ(count(alone, compared_line), 0u);
+  EXPECT_EQ(count(both, compared_line), count(both, "stroke=\"" + series_colour(3) + "\""));  // as many pieces as the main path
+  EXPECT_GE(count(both, compared_line), 3u);
+  EXPECT_EQ(count(both, "<path d="), count(alone, "<path d=") + count(both, compared_line));
+  EXPECT_NE(both.find("&#9473;</span> soft-zupt"), std::string::npos);
+  EXPECT_NE(both.find("&#9473;</span> ekf"), std::string::npos);
+  // A compared decoding of another session is refused like the main one.
+  DecodedSession later = d;
+  for (auto& t : later.t) t += 1000;
+  EXPECT_THROW(build_report(r, d, m, o, {{"ekf", later}}), InputError);
 }
 
 TEST(ReportDecodedCsv, NamesAMissingColumnAndTheFile) {

@@ -60,7 +60,11 @@ struct OnlineEvaluation {
   std::vector<SessionScore> sessions;
   std::vector<VariantSummary> summaries;  ///< in the order of the options' variants
   std::vector<std::string> classes;
+  std::string description;  ///< who was decoded, e.g. "10 unseen simulated people (S11-S15, seeds 4242, 4343; 2 x 8 s grasps)"
   nlohmann::json to_json() const;
+  /// The classes and summaries of a to_json() document (its sessions are
+  /// left out); InputError naming `source` and the field that is wrong.
+  static OnlineEvaluation summaries_from_json(const nlohmann::json& j, const std::string& source);
   /// Markdown tables: per variant, every figure as mean ± sd.
   std::string markdown() const;
 };

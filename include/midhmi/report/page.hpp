@@ -21,7 +21,15 @@ struct ReportOptions {
   std::size_t max_points = 1600;             ///< per series in a time plot (downsampled beyond)
   std::size_t max_path_points = 1500;        ///< per trajectory
   std::size_t energy_panels = 16;            ///< moments in the sEMG energy map
+  std::string decoded_name = "decoded";      ///< the legend's label of the main decoding's path
   double window_length_s = 0.075;            ///< the model's window, shown with the metrics
+};
+
+/// Another decoding of the same recording whose hand path the trajectory
+/// plots draw beside the main one's (e.g. the other position estimator).
+struct ComparedDecoding {
+  std::string name;  ///< the legend's label, e.g. "ekf"
+  DecodedSession decoded;
 };
 
 /// Checks that the decoding belongs to the recording: its classes share a
@@ -29,8 +37,10 @@ struct ReportOptions {
 /// within the recording's sEMG. InputError naming both files otherwise.
 void check_matches(const io::Recording& recording, const DecodedSession& decoded, const ReportOptions& options);
 
-/// The page, as text.
+/// The page, as text. `compared` decodings (each checked against the
+/// recording) add their hand paths to the trajectory plots.
 std::string build_report(const io::Recording& recording, const DecodedSession& decoded,
-                         const eval::DecodeMetrics& metrics, const ReportOptions& options);
+                         const eval::DecodeMetrics& metrics, const ReportOptions& options,
+                         const std::vector<ComparedDecoding>& compared = {});
 
 }  // namespace midhmi::report
