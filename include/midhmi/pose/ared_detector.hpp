@@ -13,21 +13,14 @@ class AredDetector final : public StationarityDetector {
     double max_rate_rms = 0.5;   ///< rad/s
   };
 
-  AredDetector(const Params& p, double rate_hz) : p_(p), window_(window_length(p.window_s, rate_hz)) {}
+  AredDetector(const Params& p, double rate_hz);
 
   std::size_t window_samples() const noexcept override { return window_; }
   std::string_view name() const noexcept override { return "ared"; }
 
   /// Mean squared angular rate over the window, (rad/s)^2.
-  double statistic(const ImuHistory& recent) const noexcept {
-    const std::size_t n = std::min(window_, recent.size());
-    double t = 0.0;
-    for (std::size_t k = 0; k < n; ++k) t += recent.from_back(k).gyro.squaredNorm();
-    return t / double(n);
-  }
-  bool is_stationary(const ImuHistory& recent) noexcept override {
-    return statistic(recent) < p_.max_rate_rms * p_.max_rate_rms;
-  }
+  double statistic(const ImuHistory& recent) const noexcept;
+  bool is_stationary(const ImuHistory& recent) noexcept override;
 
  private:
   Params p_;

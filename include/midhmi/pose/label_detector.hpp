@@ -10,7 +10,7 @@ class LabelDetector final : public StationarityDetector {
  public:
   std::size_t window_samples() const noexcept override { return 1; }
   std::string_view name() const noexcept override { return "labels"; }
-  bool is_stationary(const ImuHistory& recent) noexcept override { return recent.from_back(0).stationary_label == 1; }
+  bool is_stationary(const ImuHistory& recent) noexcept override;
 };
 
 }  // namespace midhmi

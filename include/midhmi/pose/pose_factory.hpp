@@ -3,9 +3,7 @@
 // and the Decoder select them.
 #include <functional>
 #include <memory>
-#include <string>
 
-#include "midhmi/core/error.hpp"
 #include "midhmi/pose/ared_detector.hpp"
 #include "midhmi/pose/hand_pose_estimator.hpp"
 #include "midhmi/pose/label_detector.hpp"
@@ -33,27 +31,13 @@ struct EstimatorConfig {
   ZuptEkf::Params ekf;
 };
 
-inline std::unique_ptr<StationarityDetector> make_detector(const DetectorConfig& c, double rate_hz) {
-  switch (c.kind) {
-    case DetectorKind::shoe: return std::make_unique<ShoeDetector>(c.shoe, rate_hz);
-    case DetectorKind::ared: return std::make_unique<AredDetector>(c.ared, rate_hz);
-    case DetectorKind::mav: return std::make_unique<MavDetector>(c.mav, rate_hz);
-    case DetectorKind::labels: return std::make_unique<LabelDetector>();
-    case DetectorKind::mlp:
-      if (c.make) return c.make();
-      throw ConfigError("the stationarity detector 'mlp' needs a model file's network (none was given)");
-  }
-  throw ConfigError("unknown stationarity detector");
-}
+/// The detector `c.kind` names, for samples at `rate_hz`. ConfigError for
+/// DetectorKind::mlp without `c.make`, or a window length window_length()
+/// rejects.
+std::unique_ptr<StationarityDetector> make_detector(const DetectorConfig& c, double rate_hz);
 
-inline std::unique_ptr<PositionEstimator> make_position_estimator(const EstimatorConfig& c) {
-  switch (c.kind) {
-    case EstimatorKind::soft_zupt: return std::make_unique<SoftZupt>(c.soft_zupt);
-    case EstimatorKind::naive: return std::make_unique<SoftZupt>(SoftZupt::naive());
-    case EstimatorKind::ekf: return std::make_unique<ZuptEkf>(c.ekf);
-  }
-  throw ConfigError("unknown position estimator");
-}
+/// The position estimator `c.kind` names.
+std::unique_ptr<PositionEstimator> make_position_estimator(const EstimatorConfig& c);
 
 /// Everything that defines a hand pose pipeline.
 struct PoseConfig {
@@ -62,8 +46,7 @@ struct PoseConfig {
   EstimatorConfig estimator;
 };
 
-inline HandPoseEstimator make_hand_pose_estimator(const PoseConfig& c, double rate_hz) {
-  return HandPoseEstimator(c.options, make_detector(c.detector, rate_hz), make_position_estimator(c.estimator));
-}
+/// The whole pipeline of `c` for hand IMU samples at `rate_hz`.
+HandPoseEstimator make_hand_pose_estimator(const PoseConfig& c, double rate_hz);
 
 }  // namespace midhmi

@@ -6,8 +6,6 @@
 // angular rate is zero:
 //   T = 1/W sum_k ( |a_k - g a_mean/|a_mean||^2 / sigma_a^2 + |w_k|^2 / sigma_w^2 ),
 // stationary when T < threshold. Causal: the window is the W newest samples.
-#include <Eigen/Core>
-
 #include "midhmi/pose/gravity.hpp"
 #include "midhmi/pose/stationarity_detector.hpp"
 
@@ -26,29 +24,15 @@ class ShoeDetector final : public StationarityDetector {
     double gravity = kStandardGravity;  ///< m/s^2
   };
 
-  ShoeDetector(const Params& p, double rate_hz) : p_(p), window_(window_length(p.window_s, rate_hz)) {}
+  ShoeDetector(const Params& p, double rate_hz);
 
   std::size_t window_samples() const noexcept override { return window_; }
   std::string_view name() const noexcept override { return "shoe"; }
 
   /// The test statistic T over the newest window (or what is there).
-  double statistic(const ImuHistory& recent) const noexcept {
-    const std::size_t n = std::min(window_, recent.size());
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (std::size_t k = 0; k < n; ++k) mean += recent.from_back(k).acc;
-    mean /= double(n);
-    const double norm = mean.norm();
-    const Eigen::Vector3d g_dir = norm > 0.0 ? Eigen::Vector3d(p_.gravity * mean / norm) : Eigen::Vector3d::Zero();
-    const double inv_a = 1.0 / (p_.sigma_acc * p_.sigma_acc);
-    const double inv_w = 1.0 / (p_.sigma_gyro * p_.sigma_gyro);
-    double t = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-      t += inv_a * (recent.from_back(k).acc - g_dir).squaredNorm() + inv_w * recent.from_back(k).gyro.squaredNorm();
-    }
-    return t / double(n);
-  }
+  double statistic(const ImuHistory& recent) const noexcept;
 
-  bool is_stationary(const ImuHistory& recent) noexcept override { return statistic(recent) < p_.threshold; }
+  bool is_stationary(const ImuHistory& recent) noexcept override;
   const Params& params() const noexcept { return p_; }
 
  private:

@@ -18,8 +18,6 @@
 // gap is counted (gaps()).
 //
 // With beta = 0 the same code is naive double integration (no ZUPT).
-#include <algorithm>
-
 #include "midhmi/pose/position_estimator.hpp"
 
 namespace midhmi {
@@ -35,41 +33,17 @@ class SoftZupt final : public PositionEstimator {
   };
 
   SoftZupt() : SoftZupt(Params{}) {}
-  explicit SoftZupt(const Params& p) : p_(p) { reset(); }
+  explicit SoftZupt(const Params& p);
 
   /// Naive integration: the same recursion with beta = 0.
-  static SoftZupt naive() { return SoftZupt(Params{0.05, 0.1, 0.0, 0.0, 0.1}); }
+  static SoftZupt naive();
 
-  void reset() noexcept override {
-    s_ = InertialState{};
-    s_.alpha = p_.alpha0;
-    s_.stationary = false;
-    gaps_ = 0;
-  }
+  void reset() noexcept override;
 
   /// Algorithm 1, one step.
-  const InertialState& step(double dt, const Eigen::Vector3d& a_nav, bool stationary) noexcept {
-    if (!(dt > 0.0)) return s_;
-    if (dt > p_.max_gap_s) {
-      s_.nav_v_body.setZero();
-      s_.alpha = p_.alpha0;
-      s_.stationary = stationary;
-      ++gaps_;
-      return s_;
-    }
-    const double s = stationary ? 1.0 : 0.0;
-    s_.alpha = std::clamp(s_.alpha + p_.delta * s - p_.gamma * (1.0 - s), 0.0, 1.0);
-    s_.nav_v_body = (1.0 - p_.beta * s_.alpha) * (s_.nav_v_body + dt * a_nav);
-    s_.nav_p_body += dt * s_.nav_v_body;
-    s_.stationary = stationary;
-    return s_;
-  }
+  const InertialState& step(double dt, const Eigen::Vector3d& a_nav, bool stationary) noexcept;
 
-  const InertialState& update(const InertialInput& in) noexcept override {
-    s_.t = in.t;
-    s_.nav_q_body = in.nav_q_body;
-    return step(in.dt, in.linear_acc_nav, in.stationary);
-  }
+  const InertialState& update(const InertialInput& in) noexcept override;
 
   const InertialState& state() const noexcept override { return s_; }
   long gaps() const noexcept override { return gaps_; }

@@ -27,23 +27,9 @@ class StationarityDetector {
   virtual std::string_view name() const noexcept = 0;
 };
 
-}  // namespace midhmi
-
-#include <algorithm>
-#include <cmath>
-#include <string>
-
-#include "midhmi/core/error.hpp"
-
-namespace midhmi {
-
 /// A window given in seconds as a sample count at `rate_hz` (at least 1).
-inline std::size_t window_length(double window_s, double rate_hz) {
-  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
-    throw ConfigError("sampling rate must be positive, got " + std::to_string(rate_hz) + " Hz");
-  if (!(window_s >= 0.0) || !std::isfinite(window_s))
-    throw ConfigError("window length must be non-negative, got " + std::to_string(window_s) + " s");
-  return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(window_s * rate_hz)));
-}
+/// ConfigError for a rate that is not positive and finite, or a window
+/// that is negative or not finite.
+std::size_t window_length(double window_s, double rate_hz);
 
 }  // namespace midhmi

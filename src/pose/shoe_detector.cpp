@@ -1,0 +1,28 @@
+#include "midhmi/pose/shoe_detector.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+
+namespace midhmi {
+
+ShoeDetector::ShoeDetector(const Params& p, double rate_hz) : p_(p), window_(window_length(p.window_s, rate_hz)) {}
+
+double ShoeDetector::statistic(const ImuHistory& recent) const noexcept {
+  const std::size_t n = std::min(window_, recent.size());
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < n; ++k) mean += recent.from_back(k).acc;
+  mean /= double(n);
+  const double norm = mean.norm();
+  const Eigen::Vector3d g_dir = norm > 0.0 ? Eigen::Vector3d(p_.gravity * mean / norm) : Eigen::Vector3d::Zero();
+  const double inv_a = 1.0 / (p_.sigma_acc * p_.sigma_acc);
+  const double inv_w = 1.0 / (p_.sigma_gyro * p_.sigma_gyro);
+  double t = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    t += inv_a * (recent.from_back(k).acc - g_dir).squaredNorm() + inv_w * recent.from_back(k).gyro.squaredNorm();
+  }
+  return t / double(n);
+}
+
+bool ShoeDetector::is_stationary(const ImuHistory& recent) noexcept { return statistic(recent) < p_.threshold; }
+
+}  // namespace midhmi
