@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps test-deps configure build test demo default-models bench clean
+.PHONY: all deps test-deps configure build test demo default-models bench docs clean
 
 all: build
 
@@ -36,6 +36,10 @@ demo: configure
 default-models: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target midhmi_cli
 	scripts/train-default-models.sh $(BUILD) models
+
+# The API reference (Doxygen) of the public headers: $(BUILD)/docs/html/index.html.
+docs: deps
+	@scripts/api-docs.sh $(BUILD)/docs
 
 bench: build
 	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b --benchmark_min_time=0.2; done

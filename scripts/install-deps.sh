@@ -10,7 +10,8 @@ set -euo pipefail
 
 packages=(build-essential cmake pkg-config libeigen3-dev libceres-dev nlohmann-json3-dev
           libhdf5-dev libsodium-dev libgtest-dev libgmock-dev libbenchmark-dev
-          cyclonedds-dev cyclonedds-tools)  # ROS 2 topics: Cyclone DDS and its idlc
+          cyclonedds-dev cyclonedds-tools  # ROS 2 topics: Cyclone DDS and its idlc
+          doxygen)                         # make docs, the api_docs test
 for arg in "$@"; do
   case "$arg" in
     --python)  packages+=(python3-torch python3-numpy python3-h5py) ;;

@@ -68,3 +68,9 @@ if(MIDHMI_SYSTEM_PYTHON AND TARGET midhmi_cli)
       ${MIDHMI_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/python/tests/run_tests.py)
   set_tests_properties(python_midhmi_torch PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
+
+# Every public declaration of the runtime library's headers is documented:
+# Doxygen (docs/Doxyfile) warns about any that is not, and about broken doc
+# comments. Skipped (77) without doxygen.
+add_test(NAME api_docs COMMAND ${PROJECT_SOURCE_DIR}/scripts/api-docs.sh --check ${CMAKE_CURRENT_BINARY_DIR}/api_docs)
+set_tests_properties(api_docs PROPERTIES LABELS docs SKIP_RETURN_CODE 77 TIMEOUT 300)

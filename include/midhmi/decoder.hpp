@@ -44,8 +44,10 @@ class Model;
 struct ModelMetadata;
 }  // namespace models
 
+/// Runtime choices of a Decoder: debounce, force policy, limits, watchdog and the pose pipeline.
 struct DecoderOptions {
   int debounce_windows = 3;                       ///< the paper's 3 consecutive windows
+  /// What the grip command does with MCF-Net's estimates.
   decoder::ForcePolicy force_policy = decoder::ForcePolicy::latch;
   int latch_windows = 3;                          ///< windows averaged before the force is held
   double watchdog_s = 0.1;                        ///< a needed stream silent longer than this: hold
@@ -55,17 +57,21 @@ struct DecoderOptions {
   /// MLP when it has one, SHOE otherwise) and the position estimator
   /// (Soft-ZUPT, the paper's, or the ZUPT-EKF).
   std::optional<DetectorKind> pose_detector;
+  /// Soft-ZUPT (the paper's), naive integration or the ZUPT-EKF.
   EstimatorKind pose_estimator = EstimatorKind::soft_zupt;
   double imu_rate_hz = 400.0;                     ///< nominal hand IMU rate (for the detectors' windows)
   /// world_q_imuworld of this session (`midhmi calibrate`), in place of the
   /// model file's: the IMUs' world moves with every set-up, the networks do not.
   std::optional<Quatd> q_offset;
+  /// What the hand IMU's acceleration holds.
   GravityMode hand_gravity = GravityMode::included;
   /// Attitude from the hand IMU's own quaternion (when pushed) or the attitude filter.
   AttitudeSource hand_attitude = AttitudeSource::imu_quaternion;
   // Sample limits: beyond them a sample is rejected (never propagated).
   double max_abs_emg = 1e5;          ///< in the recording's units (uV)
+  /// m/s^2, per component.
   double max_acc_m_s2 = 200.0;
+  /// rad/s, per component.
   double max_gyro_rad_s = 50.0;
   double max_quat_norm_error = 0.1;  ///< | |q| - 1 | above this: not a unit quaternion
   std::size_t output_queue = 16;     ///< outputs kept until polled (older ones are dropped and counted); at least the windows of the sample ring
@@ -79,6 +85,7 @@ enum DecoderFlag : std::uint32_t {
   kForearmImuSilent = 1u << 3,
   kNoPose = 1u << 4,             ///< the hand pose is not available (yet)
 };
+/// The names of the DecoderFlag bits, bit 0 first (the output table's flags column).
 inline constexpr std::string_view kDecoderFlagNames[] = {"gap", "emg_silent", "hand_imu_silent", "forearm_imu_silent", "no_pose"};
 
 /// Calls f(name) for every flag set in `flags`, in bit order.
@@ -102,16 +109,20 @@ enum class Admission : std::uint8_t {
 /// "accepted", "wrong_channel_count", ...
 std::string_view to_string(Admission a) noexcept;
 
+/// One decode step: gesture, force and pose of one sEMG window, and the robot command they give.
 struct DecoderOutput {
   double t = 0;                    ///< session time of the window's last sEMG sample (or of the hold)
   long window = -1;                ///< window index since the start (-1 for a hold without a window)
+  /// False when any flag is set: hold the robot.
   bool valid = false;
+  /// DecoderFlag bits: why the output is not valid.
   std::uint32_t flags = 0;
   Eigen::VectorXf probabilities;   ///< softmax of ADF-Net's logits, one per class
   int predicted = -1;              ///< arg-max of this window
   int gesture = 0;                 ///< after the debounce: an index into Decoder::class_names()
   double force_estimate = 0;       ///< MCF-Net's estimate this window (N)
   double grip_force = 0;           ///< the force command after the policy (N)
+  /// hand_position and hand_orientation hold an estimate.
   bool pose_valid = false;
   Eigen::Vector3d hand_position = Eigen::Vector3d::Zero();  ///< p_hat(t), world
   Quatd hand_orientation;                                   ///< W_q_H(t)
@@ -120,21 +131,36 @@ struct DecoderOutput {
   Quatd robot_orientation;                                  ///< W_q_Rc(t+1)
 };
 
+/// Counts since construction or reset(), for monitoring a session.
 struct DecoderStats {
+  /// Samples accepted, per stream.
+  ///@{
   long emg_samples = 0, hand_samples = 0, forearm_samples = 0;
-  long rejected_emg = 0, rejected_hand = 0, rejected_forearm = 0;  ///< see Admission
+  ///@}
+  /// Samples rejected, per stream (see Admission).
+  ///@{
+  long rejected_emg = 0, rejected_hand = 0, rejected_forearm = 0;
+  ///@}
+  /// Windows decoded, those not valid, outputs without a window (watchdog
+  /// holds), and outputs dropped because the queue was full.
+  ///@{
   long windows = 0, invalid_windows = 0, holds = 0, dropped_outputs = 0;
+  ///@}
   long gaps = 0;  ///< sEMG gaps longer than max_gap_s
 };
 
+/// Live sensor samples in, one DecoderOutput per window step out (docs/decoder.md); real time after warm-up.
 class Decoder {
  public:
   /// ConfigError naming the model file and what does not fit (no gesture
   /// network, channel counts that disagree, a detector the file cannot give).
   Decoder(models::Model<float> model, const DecoderOptions& options = {});
+  /// Reads a model file (models::Model<float>::load); InputError or ConfigError naming the file and the problem.
   static Decoder from_file(const std::filesystem::path& model, const DecoderOptions& options = {});
   ~Decoder();
+  /// Moves the whole state; the moved-from Decoder may only be destroyed or assigned.
   Decoder(Decoder&&) noexcept;
+  /// Moves the whole state; the moved-from Decoder may only be destroyed or assigned.
   Decoder& operator=(Decoder&&) noexcept;
 
   /// One sEMG sample of every channel (the model's channel count), raw units.
@@ -163,16 +189,22 @@ class Decoder {
   /// p_R(t) + delta_p instead of the previous command + delta_p.
   void set_robot_pose(const Eigen::Vector3d& position, const Quatd& orientation) noexcept;
 
+  /// Counts since construction or reset().
   const DecoderStats& stats() const noexcept;
+  /// The model file's `__metadata__.midhmi`.
   const models::ModelMetadata& metadata() const noexcept;
   /// The gesture classes, in the networks' order: DecoderOutput::gesture
-  /// and ::predicted index them.
+  /// and DecoderOutput::predicted index them.
   const std::vector<std::string>& class_names() const noexcept;
+  /// sEMG channels each push_emg() must give.
   int emg_channels() const noexcept;
+  /// The model's sEMG rate, Hz: pushes are expected at it.
   double emg_rate_hz() const noexcept;
   /// sEMG samples per window and between windows.
   int window_length() const noexcept;
+  /// sEMG samples between windows (windows overlap by window_length() - window_step()).
   int window_step() const noexcept;
+  /// window_step() in seconds at emg_rate_hz().
   double window_step_s() const noexcept;
 
  private:

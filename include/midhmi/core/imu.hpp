@@ -21,8 +21,10 @@ enum class GravityMode {
   removed,
 };
 
+/// "included" or "removed", as configuration files and command lines write it.
 inline std::string_view to_string(GravityMode m) noexcept { return m == GravityMode::included ? "included" : "removed"; }
 
+/// ConfigError naming the text and the choices.
 inline GravityMode parse_gravity_mode(std::string_view s) {
   if (s == "included") return GravityMode::included;
   if (s == "removed") return GravityMode::removed;

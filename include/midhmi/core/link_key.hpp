@@ -19,19 +19,22 @@
 
 namespace midhmi {
 
+/// The 32-byte pre-shared key of an authenticated link; its bytes are wiped when it is destroyed.
 class LinkKey {
  public:
-  static constexpr std::size_t kSize = 32;
+  static constexpr std::size_t kSize = 32;  ///< bytes, HMAC-SHA-256's key length
 
   /// ConfigError unless `bytes` holds exactly kSize bytes, or when they are all zero.
   explicit LinkKey(std::span<const std::uint8_t> bytes);
   /// 32 bytes from the kernel's random number generator (getrandom).
   static LinkKey generate();
   ~LinkKey();  // wipes the bytes
+  /// Copies are independent, each wiped on destruction.
   LinkKey(const LinkKey&) = default;
+  /// Copies are independent, each wiped on destruction.
   LinkKey& operator=(const LinkKey&) = default;
 
-  std::span<const std::uint8_t, kSize> bytes() const noexcept { return bytes_; }
+  std::span<const std::uint8_t, kSize> bytes() const noexcept { return bytes_; }  ///< the key itself, for the HMAC
 
  private:
   LinkKey() = default;

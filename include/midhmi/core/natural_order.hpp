@@ -8,6 +8,7 @@
 
 namespace midhmi {
 
+/// Orders digit runs by their value, so that "s2" sorts before "s10" (subject and trial names).
 inline bool natural_less(const std::string& a, const std::string& b) {
   const auto digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
   std::size_t i = 0, j = 0;

@@ -18,6 +18,7 @@
 
 namespace midhmi {
 
+/// Fixed-capacity FIFO that never allocates after construction; the oldest slot is overwritten when full.
 template <class T>
 class RingBuffer {
  public:
@@ -25,10 +26,10 @@ class RingBuffer {
   /// `capacity` slots (at least one), each a copy of `prototype`.
   explicit RingBuffer(std::size_t capacity, const T& prototype = T{}) : slots_(capacity == 0 ? 1 : capacity, prototype) {}
 
-  std::size_t capacity() const noexcept { return slots_.size(); }
-  std::size_t size() const noexcept { return size_; }
-  bool empty() const noexcept { return size_ == 0; }
-  bool full() const noexcept { return size_ == slots_.size(); }
+  std::size_t capacity() const noexcept { return slots_.size(); }  ///< slots, fixed at construction
+  std::size_t size() const noexcept { return size_; }  ///< slots held
+  bool empty() const noexcept { return size_ == 0; }  ///< no slot held
+  bool full() const noexcept { return size_ == slots_.size(); }  ///< the next push overwrites the oldest slot
   /// Slots overwritten by a push into a full buffer, since construction.
   long overwritten() const noexcept { return overwritten_; }
 
@@ -45,6 +46,7 @@ class RingBuffer {
     ++next_index_;
     return slot;
   }
+  /// Copy-assigns into the new slot (no allocation for same-sized values).
   void push_back(const T& value) { push_back() = value; }
 
   /// Removes the oldest slot (the buffer must not be empty).
@@ -64,24 +66,32 @@ class RingBuffer {
     overwritten_ = 0;
   }
 
+  /// The oldest slot held; the buffer must not be empty.
   T& front() noexcept { return slots_[head_]; }
+  /// The oldest slot held; the buffer must not be empty.
   const T& front() const noexcept { return slots_[head_]; }
+  /// The newest slot held; the buffer must not be empty.
   T& back() noexcept { return slots_[wrap(head_ + size_ - 1)]; }
+  /// The newest slot held; the buffer must not be empty.
   const T& back() const noexcept { return slots_[wrap(head_ + size_ - 1)]; }
   /// The i-th oldest slot held (0 = front), i < size().
   T& operator[](std::size_t i) noexcept { return slots_[wrap(head_ + i)]; }
+  /// The i-th oldest slot held (0 = front), i < size().
   const T& operator[](std::size_t i) const noexcept { return slots_[wrap(head_ + i)]; }
   /// The k-th newest slot held (0 = back), k < size().
   T& from_back(std::size_t k) noexcept { return (*this)[size_ - 1 - k]; }
+  /// The k-th newest slot held (0 = back), k < size().
   const T& from_back(std::size_t k) const noexcept { return (*this)[size_ - 1 - k]; }
 
   /// The absolute index the next push gets (the count of pushes so far).
   long next_index() const noexcept { return next_index_; }
   /// The absolute index of the front slot.
   long first_index() const noexcept { return next_index_ - long(size_); }
+  /// Whether absolute index `index` is still in the buffer, i.e. in [first_index(), next_index()).
   bool holds(long index) const noexcept { return index >= first_index() && index < next_index_; }
   /// The slot of absolute index `index` (holds(index) must be true).
   T& at_index(long index) noexcept { return (*this)[std::size_t(index - first_index())]; }
+  /// The slot of absolute index `index` (holds(index) must be true).
   const T& at_index(long index) const noexcept { return (*this)[std::size_t(index - first_index())]; }
 
  private:

@@ -34,6 +34,7 @@ inline double percentile(std::span<const double> v, double q) {
   return percentile_in_place(copy, q);
 }
 
+/// The 0.5 percentile (mean of the two middle values for an even count); NaN when empty.
 inline double median(std::span<const double> v) { return percentile(v, 0.5); }
 
 }  // namespace midhmi

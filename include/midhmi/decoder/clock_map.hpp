@@ -10,14 +10,17 @@
 
 namespace midhmi::decoder {
 
+/// Device time to session time: offset and drift fitted online to the lower envelope of host - device.
 class ClockMap {
  public:
+  /// How fast the fit forgets and what counts as a delayed packet.
   struct Params {
     double time_constant_s = 30.0;  ///< how fast old pairs are forgotten
     double jitter_s = 0.005;        ///< pairs later than the line by more are delay outliers
   };
 
   ClockMap() : ClockMap(Params{}) {}
+  /// Parameters as given (time_constant_s > 0).
   explicit ClockMap(const Params& p) noexcept : p_(p) {}
 
   /// One observation: a sample with device time d was received at host time h.
@@ -51,8 +54,11 @@ class ClockMap {
 
   /// The session time of a device time (identity before any observation).
   double to_session(double device_s) const noexcept { return n_ ? h0_ + predict_rel(device_s - d0_) : device_s; }
+  /// s/s: the device clock's rate error (0 for a perfect clock).
   double drift() const noexcept { return slope_ - 1.0; }
+  /// Pairs accepted into the fit.
   long observations() const noexcept { return n_; }
+  /// Pairs rejected as delayed (later than the line by more than jitter_s).
   long outliers() const noexcept { return outliers_; }
 
  private:

@@ -4,8 +4,10 @@
 // consecutive windows. Until the first decision the output is `initial`.
 namespace midhmi::decoder {
 
+/// The paper's gesture debounce: a new gesture only after `windows` consecutive windows predict it.
 class Debouncer {
  public:
+  /// `windows` below 1 count as 1; `initial` is the gesture before any transition (0, rest).
   explicit Debouncer(int windows = 3, int initial = 0) noexcept : need_(windows < 1 ? 1 : windows), current_(initial), initial_(initial) {}
 
   /// Feeds one window's prediction; returns the debounced gesture.
@@ -25,7 +27,9 @@ class Debouncer {
     }
     return current_;
   }
+  /// The debounced gesture.
   int current() const noexcept { return current_; }
+  /// Back to `initial`, forgetting any candidate run.
   void reset() noexcept {
     current_ = initial_;
     candidate_ = -1;

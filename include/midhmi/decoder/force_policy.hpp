@@ -13,16 +13,20 @@
 
 namespace midhmi::decoder {
 
+/// What the grip command does with MCF-Net's per-window force estimates.
 enum class ForcePolicy { latch, continuous };
 
+/// "latch" or "continuous"; ConfigError naming the text and the choices.
 inline ForcePolicy parse_force_policy(std::string_view s) {
   if (s == "latch") return ForcePolicy::latch;
   if (s == "continuous") return ForcePolicy::continuous;
   throw ConfigError("unknown force policy '" + std::string(s) + "' (expected latch or continuous)");
 }
 
+/// The grip force command of one grasp, N: latched after the first windows, or continuous.
 class ForceLatch {
  public:
+  /// `latch_windows` below 1 count as 1.
   explicit ForceLatch(ForcePolicy policy = ForcePolicy::latch, int latch_windows = 3) noexcept
       : policy_(policy), latch_windows_(latch_windows < 1 ? 1 : latch_windows) {}
 
@@ -42,7 +46,9 @@ class ForceLatch {
     }
     return held_;
   }
+  /// Newtons, the latest command.
   double command() const noexcept { return held_; }
+  /// The latch average is complete and held.
   bool latched() const noexcept { return policy_ == ForcePolicy::latch && seen_ >= latch_windows_; }
 
  private:

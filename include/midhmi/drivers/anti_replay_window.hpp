@@ -20,9 +20,10 @@
 
 namespace midhmi::drivers::auth {
 
+/// Which counters of an authenticated link are accepted: newer ones, and unseen ones within the window.
 class AntiReplayWindow {
  public:
-  static constexpr std::size_t kMaxSize = 64;
+  static constexpr std::size_t kMaxSize = 64;  ///< the largest window, counters (one 64-bit mask)
 
   /// `size` counters, 1 .. 64; ConfigError otherwise.
   explicit AntiReplayWindow(std::size_t size) : size_(size) {
@@ -54,8 +55,8 @@ class AntiReplayWindow {
     if (size_ < 64) seen_ &= (std::uint64_t{1} << size_) - 1;
   }
 
-  std::size_t size() const noexcept { return size_; }
-  bool started() const noexcept { return started_; }
+  std::size_t size() const noexcept { return size_; }  ///< counters, as constructed
+  bool started() const noexcept { return started_; }  ///< a counter has been accepted
   /// The highest counter accepted (meaningful once started()).
   std::uint64_t highest() const noexcept { return highest_; }
 

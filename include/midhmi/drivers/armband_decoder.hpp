@@ -17,6 +17,7 @@
 
 namespace midhmi::drivers::armband {
 
+/// Limits of the armband stream decoder: payload cap, reorder window, streams tracked.
 struct DecoderOptions {
   /// Frames announcing a larger payload are rejected as false starts. The
   /// default holds 64 channels x 64 int16 samples, 8 KiB, twice over.
@@ -29,6 +30,7 @@ struct DecoderOptions {
   std::uint32_t restart_gap = 1u << 16;
 };
 
+/// What the decoder saw: framing, ordering and streams it dropped.
 struct DecoderCounters : FrameCounters, ReorderCounters {
   std::uint64_t streams_dropped = 0;  ///< good frames of stream ids beyond max_streams
 };
@@ -39,34 +41,41 @@ struct DecoderCounters : FrameCounters, ReorderCounters {
 /// allocated after that.
 class Decoder {
  public:
+  /// Receives each good frame, per stream in sequence order.
   class Sink {
    public:
     virtual ~Sink() = default;
+    /// The view and its payload are valid during the call only.
     virtual void on_frame(const FrameView& frame) = 0;
   };
 
   /// ConfigError for a zero window or max_streams, or a payload cap over 16 MiB.
   explicit Decoder(DecoderOptions options = {});
   ~Decoder();
+  /// Moves the buffers and windows; the moved-from decoder may only be destroyed or assigned.
   Decoder(Decoder&&) noexcept;
+  /// Moves the buffers and windows; the moved-from decoder may only be destroyed or assigned.
   Decoder& operator=(Decoder&&) noexcept;
 
+  /// Bytes of a stream, in chunks of any size; good frames go to `sink` in sequence order.
   void feed(std::span<const std::uint8_t> bytes, Sink& sink);
   /// The end of the stream: resolves the byte buffer and flushes every window.
   void finish(Sink& sink);
 
+  /// As feed(bytes, Sink&), with a callable.
   template <std::invocable<const FrameView&> OnFrame>
   void feed(std::span<const std::uint8_t> bytes, OnFrame&& on_frame) {
     Adapter<OnFrame> a{on_frame};
     feed(bytes, static_cast<Sink&>(a));
   }
+  /// As finish(Sink&), with a callable.
   template <std::invocable<const FrameView&> OnFrame>
   void finish(OnFrame&& on_frame) {
     Adapter<OnFrame> a{on_frame};
     finish(static_cast<Sink&>(a));
   }
 
-  DecoderCounters counters() const noexcept;
+  DecoderCounters counters() const noexcept;  ///< totals over every stream since construction
   /// The reorder counters of one stream id (zero for an id not seen).
   ReorderCounters stream_counters(std::uint16_t stream_id) const noexcept;
 
@@ -74,11 +83,14 @@ class Decoder {
   /// so that a layer above can recognise these frames too (auth::Verifier counts
   /// plain frames arriving where only authenticated ones belong).
   struct Framing {
-    std::size_t max_payload;
-    std::span<const std::uint8_t> magic() const noexcept { return kMagic; }
-    std::size_t header_size() const noexcept { return kHeaderSize; }
+    std::size_t max_payload;  ///< bytes; larger announced payloads are false starts
+    std::span<const std::uint8_t> magic() const noexcept { return kMagic; }  ///< "MHAS"
+    std::size_t header_size() const noexcept { return kHeaderSize; }  ///< bytes, the CRC excluded
+    /// Header, the largest payload, CRC.
     std::size_t max_frame_size() const noexcept { return kOverhead + max_payload; }
+    /// The whole frame's size from its header; 0 for an impossible header.
     std::size_t frame_size(std::span<const std::uint8_t> header) const noexcept;
+    /// Whether the CRC-32C of a complete candidate matches.
     bool frame_valid(std::span<const std::uint8_t> frame) const noexcept;
   };
 

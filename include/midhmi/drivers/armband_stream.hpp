@@ -33,12 +33,14 @@
 
 namespace midhmi::drivers::armband {
 
-inline constexpr std::array<std::uint8_t, 4> kMagic{0x4D, 0x48, 0x41, 0x53};  // "MHAS"
-inline constexpr std::uint8_t kVersion = 1;
-inline constexpr std::size_t kHeaderSize = 36;
-inline constexpr std::size_t kOverhead = kHeaderSize + 4;
+inline constexpr std::array<std::uint8_t, 4> kMagic{0x4D, 0x48, 0x41, 0x53};  ///< "MHAS", every frame's first bytes
+inline constexpr std::uint8_t kVersion = 1;  ///< the format version this code reads and writes
+inline constexpr std::size_t kHeaderSize = 36;  ///< bytes before the payload
+inline constexpr std::size_t kOverhead = kHeaderSize + 4;  ///< header and CRC
 
+/// What a frame's samples are; fixes the units (the top of this file).
 enum class StreamKind : std::uint8_t { emg = 1, imu_hand = 2, imu_forearm = 3, force = 4, mocap = 5, other = 255 };
+/// How each value is stored in the payload.
 enum class SampleFormat : std::uint8_t { int16 = 1, int24 = 2, float32 = 3 };
 
 /// "emg", "imu_hand", ...; "" for a value that is not a StreamKind.
@@ -46,17 +48,19 @@ std::string_view to_string(StreamKind kind) noexcept;
 /// Bytes per value: 2, 3, 4; 0 for a value that is not a SampleFormat.
 std::size_t value_size(SampleFormat format) noexcept;
 
+/// A frame header's fields (the table at the top of this file).
 struct Header {
-  StreamKind kind = StreamKind::emg;
-  std::uint16_t stream_id = 0;
-  std::uint32_t sequence = 0;
-  std::uint64_t device_time_ns = 0;
-  std::uint32_t sample_period_ns = 0;
-  std::uint16_t samples = 1;
-  std::uint16_t channels = 1;
-  SampleFormat format = SampleFormat::float32;
-  float scale = 1.0f;
+  StreamKind kind = StreamKind::emg;  ///< what the samples are
+  std::uint16_t stream_id = 0;  ///< one sequence counter per id
+  std::uint32_t sequence = 0;  ///< +1 per frame of this stream id
+  std::uint64_t device_time_ns = 0;  ///< device time of the first sample, ns
+  std::uint32_t sample_period_ns = 0;  ///< ns between samples; 0: a single sample or unknown
+  std::uint16_t samples = 1;  ///< S >= 1
+  std::uint16_t channels = 1;  ///< C >= 1
+  SampleFormat format = SampleFormat::float32;  ///< how the payload stores the values
+  float scale = 1.0f;  ///< physical units per LSB, finite and > 0
 
+  /// Bytes: S x C x value size.
   std::size_t payload_size() const noexcept { return std::size_t{samples} * channels * value_size(format); }
 };
 
@@ -75,8 +79,8 @@ std::vector<std::uint8_t> pack_values(SampleFormat format, float scale, std::spa
 
 /// A good frame: its header and payload.
 struct FrameView {
-  Header header;
-  std::span<const std::uint8_t> payload;
+  Header header;  ///< the frame's checked header
+  std::span<const std::uint8_t> payload;  ///< S x C values, sample-major, valid as long as the frame's bytes
 
   /// Physical value of one sample and channel (raw * scale).
   double value(std::size_t sample, std::size_t channel) const noexcept;

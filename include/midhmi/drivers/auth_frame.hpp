@@ -35,12 +35,12 @@
 
 namespace midhmi::drivers::auth {
 
-inline constexpr std::array<std::uint8_t, 4> kMagic{0x4D, 0x48, 0x41, 0x55};  // "MHAU"
-inline constexpr std::uint8_t kVersion = 1;
-inline constexpr std::size_t kHeaderSize = 20;
-inline constexpr std::size_t kTagSize = 16;
-inline constexpr std::size_t kOverhead = kHeaderSize + kTagSize;
-inline constexpr std::size_t kMaxPayload = 65535;
+inline constexpr std::array<std::uint8_t, 4> kMagic{0x4D, 0x48, 0x41, 0x55};  ///< "MHAU", every frame's first bytes
+inline constexpr std::uint8_t kVersion = 1;  ///< the format version this code reads and writes
+inline constexpr std::size_t kHeaderSize = 20;  ///< bytes before the payload
+inline constexpr std::size_t kTagSize = 16;  ///< bytes of the truncated HMAC-SHA-256 tag
+inline constexpr std::size_t kOverhead = kHeaderSize + kTagSize;  ///< header and tag
+inline constexpr std::size_t kMaxPayload = 65535;  ///< bytes, the u16 length field's largest value
 
 /// The protocol of an authenticated frame's payload.
 enum class Content : std::uint8_t { armband = 1, myo_bridge = 2, lpbus = 3, json_lines = 4 };
@@ -51,19 +51,20 @@ std::string_view to_string(Content content) noexcept;
 /// client). A deployment may number its links otherwise; sender and
 /// receiver of a link must agree.
 namespace links {
-inline constexpr std::uint32_t emg = 1;
-inline constexpr std::uint32_t hand_imu = 2;
-inline constexpr std::uint32_t forearm_imu = 3;
-inline constexpr std::uint32_t myo_bridge = 4;
-inline constexpr std::uint32_t commands = 16;
+inline constexpr std::uint32_t emg = 1;  ///< the armband stream of `midhmi serve`
+inline constexpr std::uint32_t hand_imu = 2;  ///< the hand IMU's LP-BUS
+inline constexpr std::uint32_t forearm_imu = 3;  ///< the forearm IMU's LP-BUS
+inline constexpr std::uint32_t myo_bridge = 4;  ///< the MYO bridge
+inline constexpr std::uint32_t commands = 16;  ///< the JSON-lines command stream
 }  // namespace links
 
+/// An authenticated frame's header fields (the table at the top of this file).
 struct Header {
-  std::uint8_t version = kVersion;
+  std::uint8_t version = kVersion;  ///< 1 for this code
   std::uint8_t content = 0;  ///< a Content, unchecked
-  std::uint16_t payload_size = 0;
-  std::uint32_t link = 0;
-  std::uint64_t counter = 0;
+  std::uint16_t payload_size = 0;  ///< bytes, 1 .. 65535
+  std::uint32_t link = 0;  ///< the link the frame belongs to
+  std::uint64_t counter = 0;  ///< +1 per frame of the link, never repeated under one key
 };
 
 /// The fields of a header's 20 bytes (the magic is not checked here).
@@ -78,6 +79,7 @@ std::uint64_t clock_counter_start() noexcept;
 /// The sending side of one link: frames with consecutive counters.
 class Signer {
  public:
+  /// Frames of link `link` carrying `content`, the first with counter `first_counter` (see clock_counter_start()).
   Signer(const LinkKey& key, std::uint32_t link, Content content, std::uint64_t first_counter);
 
   /// One frame around `payload` (1 .. 65535 bytes), written into `frame`
@@ -85,11 +87,12 @@ class Signer {
   /// counter moves on. ConfigError for an empty or oversized payload, or
   /// when the counter has reached 2^64 - 1.
   void sign(std::span<const std::uint8_t> payload, std::vector<std::uint8_t>& frame);
+  /// As sign(payload, frame), into a new vector.
   std::vector<std::uint8_t> sign(std::span<const std::uint8_t> payload);
 
-  std::uint64_t next_counter() const noexcept { return counter_; }
-  std::uint32_t link() const noexcept { return link_; }
-  Content content() const noexcept { return content_; }
+  std::uint64_t next_counter() const noexcept { return counter_; }  ///< the counter the next frame gets
+  std::uint32_t link() const noexcept { return link_; }  ///< as constructed
+  Content content() const noexcept { return content_; }  ///< as constructed
 
  private:
   HmacSha256 hmac_;

@@ -42,9 +42,10 @@
 
 namespace midhmi::drivers::auth {
 
+/// Which link and protocol a verifier accepts, and its limits.
 struct VerifierOptions {
-  std::uint32_t link = 0;
-  Content content = Content::armband;
+  std::uint32_t link = 0;  ///< the link id frames must carry
+  Content content = Content::armband;  ///< the payload protocol frames must carry
   /// Frames announcing a larger payload are rejected as malformed; also the
   /// size of the stream buffer. The default holds an armband frame at the
   /// armband decoder's default cap (16 KiB of values + 40).
@@ -53,32 +54,38 @@ struct VerifierOptions {
   std::size_t replay_window = 1;
 };
 
+/// What a verifier did with the bytes it was given.
 struct VerifierCounters {
   std::uint64_t accepted = 0;         ///< frames whose payload was handed on
-  std::uint64_t bad_tag = 0;
-  std::uint64_t replayed = 0;
-  std::uint64_t wrong_link = 0;
-  std::uint64_t wrong_version = 0;
-  std::uint64_t malformed = 0;
+  std::uint64_t bad_tag = 0;  ///< frames whose tag did not verify
+  std::uint64_t replayed = 0;  ///< frames whose counter was seen already or fell behind the window
+  std::uint64_t wrong_link = 0;  ///< frames of another link id or content
+  std::uint64_t wrong_version = 0;  ///< frames of another format version
+  std::uint64_t malformed = 0;  ///< impossible headers, cut-off frames, datagrams not exactly one frame
   std::uint64_t unauthenticated = 0;  ///< plain frames of the link's protocol, outside any envelope
   std::uint64_t bytes_skipped = 0;    ///< bytes of rejected frames and of everything between frames
+  /// Frames rejected, for every reason.
   std::uint64_t rejected() const noexcept {
     return bad_tag + replayed + wrong_link + wrong_version + malformed + unauthenticated;
   }
+  /// Field-wise equality (tests compare whole counter sets).
   friend bool operator==(const VerifierCounters&, const VerifierCounters&) = default;
 };
 
 /// Facts of an accepted frame.
 struct VerifiedFrame {
-  std::uint64_t counter = 0;
+  std::uint64_t counter = 0;  ///< the frame's counter
   std::span<const std::uint8_t> payload;  ///< valid during the callback only
 };
 
+/// The receiving side of an authenticated link: hands on the payload of every frame that verifies.
 class Verifier {
  public:
+  /// Receives the payload of each verified frame.
   class Sink {
    public:
     virtual ~Sink() = default;
+    /// The payload is valid during the call only.
     virtual void on_payload(const VerifiedFrame& frame) = 0;
   };
 
@@ -86,7 +93,9 @@ class Verifier {
   /// payload cap outside 1..65535.
   Verifier(const LinkKey& key, VerifierOptions options);
   ~Verifier();
+  /// Moves the key, buffers and window; the moved-from verifier may only be destroyed or assigned.
   Verifier(Verifier&&) noexcept;
+  /// Moves the key, buffers and window; the moved-from verifier may only be destroyed or assigned.
   Verifier& operator=(Verifier&&) noexcept;
 
   /// Bytes of a stream, in chunks of any size.
@@ -98,29 +107,32 @@ class Verifier {
   /// One datagram: one frame, no more, no less.
   void feed_datagram(std::span<const std::uint8_t> datagram, Sink& sink);
 
+  /// As feed(bytes, Sink&), with a callable.
   template <std::invocable<const VerifiedFrame&> OnPayload>
   void feed(std::span<const std::uint8_t> bytes, OnPayload&& on_payload) {
     Adapter<OnPayload> a{on_payload};
     feed(bytes, static_cast<Sink&>(a));
   }
+  /// As finish(Sink&), with a callable.
   template <std::invocable<const VerifiedFrame&> OnPayload>
   void finish(OnPayload&& on_payload) {
     Adapter<OnPayload> a{on_payload};
     finish(static_cast<Sink&>(a));
   }
+  /// As feed_datagram(datagram, Sink&), with a callable.
   template <std::invocable<const VerifiedFrame&> OnPayload>
   void feed_datagram(std::span<const std::uint8_t> datagram, OnPayload&& on_payload) {
     Adapter<OnPayload> a{on_payload};
     feed_datagram(datagram, static_cast<Sink&>(a));
   }
 
-  VerifierCounters counters() const noexcept;
+  VerifierCounters counters() const noexcept;  ///< since construction, across connections
   /// Stream bytes received but not yet resolved (a partial frame).
   std::size_t buffered() const noexcept;
-  const VerifierOptions& options() const noexcept;
+  const VerifierOptions& options() const noexcept;  ///< as constructed
   /// The highest counter accepted, if any.
   bool started() const noexcept;
-  std::uint64_t highest_counter() const noexcept;
+  std::uint64_t highest_counter() const noexcept;  ///< meaningful once started()
 
  private:
   template <class F>

@@ -8,6 +8,8 @@
 
 namespace midhmi::drivers {
 
+/// Little-endian loads from `p` (any alignment).
+///@{
 inline std::uint16_t load_u16(const std::uint8_t* p) noexcept {
   return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
 }
@@ -24,7 +26,10 @@ inline std::int32_t load_i24(const std::uint8_t* p) noexcept {
   return static_cast<std::int32_t>(u ^ 0x800000u) - 0x800000;
 }
 inline float load_f32(const std::uint8_t* p) noexcept { return std::bit_cast<float>(load_u32(p)); }
+///@}
 
+/// Little-endian stores to `p` (any alignment).
+///@{
 inline void store_u16(std::uint8_t* p, std::uint16_t v) noexcept {
   p[0] = static_cast<std::uint8_t>(v);
   p[1] = static_cast<std::uint8_t>(v >> 8);
@@ -42,5 +47,6 @@ inline void store_i24(std::uint8_t* p, std::int32_t v) noexcept {
   for (int i = 0; i < 3; ++i) p[i] = static_cast<std::uint8_t>(u >> (8 * i));
 }
 inline void store_f32(std::uint8_t* p, float v) noexcept { store_u32(p, std::bit_cast<std::uint32_t>(v)); }
+///@}
 
 }  // namespace midhmi::drivers

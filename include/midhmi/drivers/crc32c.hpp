@@ -17,7 +17,9 @@ std::uint32_t crc32c(std::span<const std::uint8_t> bytes) noexcept;
 /// crc32c_update, finish with crc32c_final. Equal to crc32c() of the
 /// concatenation.
 inline constexpr std::uint32_t kCrc32cInit = 0xFFFFFFFFu;
+/// Feeds `bytes` into an incremental CRC state (kCrc32cInit to start).
 std::uint32_t crc32c_update(std::uint32_t state, std::span<const std::uint8_t> bytes) noexcept;
+/// The CRC of an incremental state.
 inline constexpr std::uint32_t crc32c_final(std::uint32_t state) noexcept { return state ^ 0xFFFFFFFFu; }
 
 }  // namespace midhmi::drivers

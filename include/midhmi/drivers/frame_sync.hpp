@@ -37,9 +37,10 @@ namespace midhmi::drivers {
 
 /// The counters every streaming parser of midhmi/drivers keeps.
 struct FrameCounters {
-  std::uint64_t frames_ok = 0;
-  std::uint64_t frames_bad = 0;
-  std::uint64_t bytes_skipped = 0;
+  std::uint64_t frames_ok = 0;  ///< frames that passed every check and were handed out
+  std::uint64_t frames_bad = 0;  ///< rejected candidates (each costs its one start byte)
+  std::uint64_t bytes_skipped = 0;  ///< bytes not part of a good frame
+  /// Field-wise equality (tests compare whole counter sets).
   friend bool operator==(const FrameCounters&, const FrameCounters&) = default;
 };
 
@@ -54,6 +55,7 @@ struct FrameCounters {
 template <class Framing>
 class FrameSync {
  public:
+  /// The buffer is sized once, to framing.max_frame_size().
   explicit FrameSync(Framing framing) : framing_(std::move(framing)), buffer_(framing_.max_frame_size()) {}
 
   /// Appends bytes and hands every complete good frame to `on_frame(span)`,
@@ -85,6 +87,7 @@ class FrameSync {
   void finish(OnFrame&& on_frame) {
     finish(on_frame, IgnoreSkipped{});
   }
+  /// As finish(on_frame), handing skipped bytes to `on_skip` too.
   template <class OnFrame, class OnSkip>
   void finish(OnFrame&& on_frame, OnSkip&& on_skip) {
     scan(on_frame, on_skip, true);
@@ -98,10 +101,10 @@ class FrameSync {
     begin_ = end_ = 0;
   }
 
-  const FrameCounters& counters() const noexcept { return counters_; }
+  const FrameCounters& counters() const noexcept { return counters_; }  ///< since construction
   /// Bytes received but not yet resolved (a partial frame or magic).
   std::size_t buffered() const noexcept { return end_ - begin_; }
-  const Framing& framing() const noexcept { return framing_; }
+  const Framing& framing() const noexcept { return framing_; }  ///< as constructed
 
  private:
   void compact() noexcept {

@@ -12,15 +12,18 @@
 
 namespace midhmi::drivers {
 
+/// HMAC-SHA-256 with one fixed key (libsodium's), the keyed state computed once.
 class HmacSha256 {
  public:
-  static constexpr std::size_t kSize = 32;
-  using Tag = std::array<std::uint8_t, kSize>;
+  static constexpr std::size_t kSize = 32;  ///< bytes of a tag
+  using Tag = std::array<std::uint8_t, kSize>;  ///< a full tag
 
   /// A key of any length (RFC 2104: longer than 64 bytes, it is hashed first).
   explicit HmacSha256(std::span<const std::uint8_t> key);
   ~HmacSha256();  // wipes the keyed state
+  /// Moves the keyed state; the moved-from object may only be destroyed or assigned.
   HmacSha256(HmacSha256&&) noexcept;
+  /// Moves the keyed state; the moved-from object may only be destroyed or assigned.
   HmacSha256& operator=(HmacSha256&&) noexcept;
 
   /// The HMAC of `message`.

@@ -46,11 +46,12 @@ enum class Field : std::uint8_t {
   temperature,
   heave,
 };
-inline constexpr std::size_t kFieldCount = 11;
+inline constexpr std::size_t kFieldCount = 11;  ///< the Field values
 
+/// One field's place in the register and the payload, its scaling and its names.
 struct FieldInfo {
-  Field field;
-  std::string_view name;
+  Field field;  ///< which field
+  std::string_view name;  ///< its name in messages and options
   unsigned bit;             ///< its enable bit in the configuration register
   unsigned components;      ///< values per frame
   double int16_divisor;     ///< 16-bit mode: sensor value = int16 / divisor
@@ -61,9 +62,9 @@ struct FieldInfo {
 
 inline constexpr double kGravity = 9.80665;  ///< m/s^2 per g
 
-// Sensor units: gyroscope and angular velocity rad/s, accelerations g,
-// magnetometer uT, Euler angles rad, pressure kPa (an assumption), altitude
-// m, temperature degC, heave m.
+/// The LPMS2 fields, indexed by Field. Sensor units: gyroscope and angular
+/// velocity rad/s, accelerations g, magnetometer uT, Euler angles rad,
+/// pressure kPa (an assumption), altitude m, temperature degC, heave m.
 inline constexpr std::array<FieldInfo, kFieldCount> kFields{{
     {Field::gyro, "gyro", 12, 3, 1000.0, 1.0, "rad/s", {"gyro_x", "gyro_y", "gyro_z", ""}},
     {Field::acc, "acc", 11, 3, 1000.0, kGravity, "m/s^2", {"acc_x", "acc_y", "acc_z", ""}},
@@ -78,6 +79,7 @@ inline constexpr std::array<FieldInfo, kFieldCount> kFields{{
     {Field::heave, "heave", 14, 1, 1000.0, 1.0, "m", {"heave", "", "", ""}},
 }};
 
+/// The FieldInfo of `f`.
 constexpr const FieldInfo& info(Field f) noexcept { return kFields[static_cast<std::size_t>(f)]; }
 
 /// Offset of a field's first value in Sample::values (payload order).
@@ -94,7 +96,7 @@ inline constexpr std::uint32_t kFrequencyMask = 0x7;    ///< bits 0-2: stream fr
 /// The stream frequencies, indexed by their code in the register (7 is unused).
 inline constexpr std::array<std::uint32_t, 7> kStreamFrequencies{5, 10, 25, 50, 100, 200, 400};
 inline constexpr double kTickSeconds = 0.0025;  ///< the timestamp counts 2.5 ms ticks (400 Hz)
-inline constexpr std::uint32_t kTicksPerSecond = 400;
+inline constexpr std::uint32_t kTicksPerSecond = 400;  ///< timestamp ticks per second
 
 /// The sensor's configuration register, as GET_CONFIG reports it: which
 /// fields a data frame carries, 16-bit or float32 values, and the stream
@@ -103,14 +105,16 @@ inline constexpr std::uint32_t kTicksPerSecond = 400;
 class Config {
  public:
   Config() = default;
+  /// The register as GET_CONFIG reports it.
   explicit constexpr Config(std::uint32_t register_value) noexcept : bits_(register_value) {}
   /// A register from its parts; ConfigError for a frequency not in kStreamFrequencies.
   static Config make(std::initializer_list<Field> fields, std::uint32_t stream_hz, bool sixteen_bit);
   /// "0x00441000", "441000" (hex, optional 0x); ConfigError naming the text otherwise.
   static Config parse(std::string_view hex);
 
-  constexpr std::uint32_t register_value() const noexcept { return bits_; }
-  constexpr bool has(Field f) const noexcept { return (bits_ >> info(f).bit) & 1u; }
+  constexpr std::uint32_t register_value() const noexcept { return bits_; }  ///< the raw register
+  constexpr bool has(Field f) const noexcept { return (bits_ >> info(f).bit) & 1u; }  ///< data frames carry field `f`
+  /// Values are int16 (scaled) rather than float32.
   constexpr bool sixteen_bit() const noexcept { return (bits_ >> kSixteenBitBit) & 1u; }
   /// The stream frequency; nullopt for the unused code 7.
   std::optional<std::uint32_t> stream_hz() const noexcept;
@@ -121,6 +125,7 @@ class Config {
   /// "gyro, quaternion; float32; 100 Hz", for messages.
   std::string describe() const;
 
+  /// Equality of the whole register.
   friend constexpr bool operator==(Config, Config) = default;
 
  private:

@@ -27,11 +27,13 @@
 
 namespace midhmi::drivers::myo {
 
-inline constexpr std::array<std::uint8_t, 4> kBridgeMagic{0x4D, 0x59, 0x4F, 0x42};  // "MYOB"
-inline constexpr std::uint8_t kBridgeVersion = 1;
-inline constexpr std::size_t kBridgeHeaderSize = 20;
-inline constexpr std::size_t kBridgeOverhead = kBridgeHeaderSize + 4;
+/// "MYOB", every frame's first bytes.
+inline constexpr std::array<std::uint8_t, 4> kBridgeMagic{0x4D, 0x59, 0x4F, 0x42};
+inline constexpr std::uint8_t kBridgeVersion = 1;  ///< the format version this code reads and writes
+inline constexpr std::size_t kBridgeHeaderSize = 20;  ///< bytes before the payload
+inline constexpr std::size_t kBridgeOverhead = kBridgeHeaderSize + 4;  ///< header and CRC
 
+/// Which notification a bridge frame forwards.
 enum class BridgeKind : std::uint8_t { emg = 1, imu = 2 };
 
 /// The payload size of a kind: 16 (EMG) or 20 (IMU).
@@ -39,10 +41,11 @@ constexpr std::size_t payload_size(BridgeKind kind) noexcept {
   return kind == BridgeKind::emg ? kEmgPayloadSize : kImuPayloadSize;
 }
 
+/// One bridge frame's fields.
 struct BridgeFrame {
-  BridgeKind kind = BridgeKind::emg;
-  std::uint32_t sequence = 0;
-  std::uint64_t host_time_us = 0;
+  BridgeKind kind = BridgeKind::emg;  ///< EMG or IMU notification
+  std::uint32_t sequence = 0;  ///< per kind, +1 per forwarded notification
+  std::uint64_t host_time_us = 0;  ///< host time the notification arrived, microseconds
   std::span<const std::uint8_t> payload;  ///< valid during the callback only
 };
 
@@ -50,6 +53,7 @@ struct BridgeFrame {
 std::vector<std::uint8_t> encode_bridge_frame(BridgeKind kind, std::uint32_t sequence, std::uint64_t host_time_us,
                                               std::span<const std::uint8_t> payload);
 
+/// What the bridge parser saw.
 struct BridgeCounters : FrameCounters {
   std::uint64_t emg_lost = 0;      ///< from EMG sequence gaps
   std::uint64_t imu_lost = 0;      ///< from IMU sequence gaps
@@ -59,26 +63,34 @@ struct BridgeCounters : FrameCounters {
 /// The streaming bridge parser. No allocation after construction.
 class BridgeParser {
  public:
+  /// Receives each good frame's decoded notification.
   class Sink {
    public:
     virtual ~Sink() = default;
+    /// An EMG notification (two samples).
     virtual void on_emg(const BridgeFrame&, const EmgPayload&) {}
+    /// An IMU notification, SI units.
     virtual void on_imu(const BridgeFrame&, const ImuSample&) {}
   };
 
   BridgeParser();
+  /// Bytes of a stream, in chunks of any size.
   void feed(std::span<const std::uint8_t> bytes, Sink& sink);
+  /// The end of the stream (frames cut off by it are counted bad).
   void finish(Sink& sink);
-  BridgeCounters counters() const noexcept;
+  BridgeCounters counters() const noexcept;  ///< since construction
 
   /// The frame format for FrameSync: what the parser resynchronises on. Public
   /// so that a layer above can recognise these frames too (auth::Verifier counts
   /// plain frames arriving where only authenticated ones belong).
   struct Framing {
-    std::span<const std::uint8_t> magic() const noexcept { return kBridgeMagic; }
-    std::size_t header_size() const noexcept { return kBridgeHeaderSize; }
+    std::span<const std::uint8_t> magic() const noexcept { return kBridgeMagic; }  ///< "MYOB"
+    std::size_t header_size() const noexcept { return kBridgeHeaderSize; }  ///< bytes before the payload
+    /// The largest frame (an IMU notification).
     std::size_t max_frame_size() const noexcept { return kBridgeOverhead + kImuPayloadSize; }
+    /// The whole frame's size from its header; 0 for an impossible header.
     std::size_t frame_size(std::span<const std::uint8_t> header) const noexcept;
+    /// Whether the CRC-32C of a complete candidate matches.
     bool frame_valid(std::span<const std::uint8_t> frame) const noexcept;
   };
 

@@ -13,17 +13,19 @@
 
 namespace midhmi::drivers {
 
+/// One frame a recording's device would send, and when.
 struct RecordedFrame {
   double send_t = 0;    ///< recording time at which a device sends it: its last sample's
   double first_t = 0;   ///< time of its first sample
   long index = -1;      ///< data frame index within the stream (-1: a setup frame)
-  std::vector<std::uint8_t> bytes;
+  std::vector<std::uint8_t> bytes;  ///< the frame's bytes on the wire
 };
 
+/// The frames of one recorded stream, lazily, in send order.
 class FrameGenerator {
  public:
   virtual ~FrameGenerator() = default;
-  virtual bool done() const noexcept = 0;
+  virtual bool done() const noexcept = 0;  ///< no frame left
   /// The next frame's send time (done() must be false).
   virtual double next_send_t() const noexcept = 0;
   /// Writes the next frame into `f` (reusing its storage) and moves on.

@@ -31,9 +31,15 @@
 
 namespace midhmi::drivers {
 
+/// What a reorder window did (the top of this file defines each count).
 struct ReorderCounters {
+  /// Frames delivered, lost, duplicated, reordered, late, and sender restarts.
+  ///@{
   std::uint64_t delivered = 0, lost = 0, duplicates = 0, reordered = 0, late = 0, restarts = 0;
+  ///@}
+  /// Field-wise equality (tests compare whole counter sets).
   friend bool operator==(const ReorderCounters&, const ReorderCounters&) = default;
+  /// Adds `o` field by field (totals over streams).
   ReorderCounters& operator+=(const ReorderCounters& o) noexcept {
     delivered += o.delivered, lost += o.lost, duplicates += o.duplicates;
     reordered += o.reordered, late += o.late, restarts += o.restarts;
@@ -41,6 +47,7 @@ struct ReorderCounters {
   }
 };
 
+/// Puts one stream's frames back in sequence order with W slots (W = 1: no buffering).
 class ReorderWindow {
  public:
   /// `window` >= 1 slots of `max_frame` bytes each, allocated here once;
@@ -56,9 +63,9 @@ class ReorderWindow {
   template <class Deliver>
   void flush(Deliver&& deliver);
 
-  const ReorderCounters& counters() const noexcept { return counters_; }
-  std::size_t window() const noexcept { return slots_.size(); }
-  std::size_t buffered() const noexcept { return buffered_; }
+  const ReorderCounters& counters() const noexcept { return counters_; }  ///< since construction
+  std::size_t window() const noexcept { return slots_.size(); }  ///< slots, W
+  std::size_t buffered() const noexcept { return buffered_; }  ///< frames held now
 
  private:
   [[noreturn]] void throw_too_large(std::size_t size) const;

@@ -11,11 +11,13 @@
 
 namespace midhmi {
 
+/// From Eigen's quaternion; InputError when it is not finite or of zero norm (normalised otherwise).
 template <class T>
 Quaternion<T> from_eigen(const Eigen::Quaternion<T>& e) {
   return Quaternion<T>::from_wxyz(e.w(), e.x(), e.y(), e.z());
 }
 
+/// To Eigen's quaternion, same rotation.
 template <class T>
 Eigen::Quaternion<T> to_eigen(const Quaternion<T>& q) noexcept {
   return Eigen::Quaternion<T>(q.w(), q.x(), q.y(), q.z());
@@ -26,6 +28,7 @@ template <class T>
 Quaternion<T> from_xyzw(T x, T y, T z, T w) {
   return Quaternion<T>::from_wxyz(w, x, y, z);
 }
+/// From {x, y, z, w} (ROS order); InputError when not finite or of zero norm.
 template <class T>
 Quaternion<T> from_xyzw(const std::array<T, 4>& xyzw) {
   return Quaternion<T>::from_wxyz(xyzw[3], xyzw[0], xyzw[1], xyzw[2]);
@@ -37,6 +40,7 @@ std::array<T, 4> to_xyzw(const Quaternion<T>& q) noexcept {
   return {q.x(), q.y(), q.z(), q.w()};
 }
 
+/// {w, x, y, z}, midhmi's storage order.
 template <class T>
 std::array<T, 4> to_wxyz(const Quaternion<T>& q) noexcept {
   return {q.w(), q.x(), q.y(), q.z()};

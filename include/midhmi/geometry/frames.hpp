@@ -37,10 +37,12 @@ enum class WristForm {
   paper,
 };
 
+/// "relative" or "paper", as model files and command lines write it.
 inline std::string_view to_string(WristForm form) noexcept {
   return form == WristForm::relative ? "relative" : "paper";
 }
 
+/// ConfigError naming the text and the choices.
 inline WristForm parse_wrist_form(std::string_view name) {
   if (name == "relative") return WristForm::relative;
   if (name == "paper") return WristForm::paper;
@@ -72,16 +74,19 @@ Quaternion<T> wrist_relative(const Quaternion<T>& world_q_forearm_t0, const Quat
 template <class T>
 class WristOrientation {
  public:
+  /// The neutral pose is taken from the first call unless set_neutral() sets it.
   explicit WristOrientation(WristForm form = WristForm::relative) noexcept : form_(form) {}
 
+  /// The neutral pose (t0) of both segments, world frame.
   void set_neutral(const Quaternion<T>& world_q_forearm_t0, const Quaternion<T>& world_q_hand_t0) noexcept {
     forearm_t0_ = world_q_forearm_t0;
     hand_t0_ = world_q_hand_t0;
     has_neutral_ = true;
   }
+  /// The next call takes a new neutral pose.
   void reset() noexcept { has_neutral_ = false; }
-  bool has_neutral() const noexcept { return has_neutral_; }
-  WristForm form() const noexcept { return form_; }
+  bool has_neutral() const noexcept { return has_neutral_; }  ///< a neutral pose has been set or taken
+  WristForm form() const noexcept { return form_; }  ///< the formula used
 
   /// The wrist quaternion at t; the first call sets the neutral pose when
   /// none was set.

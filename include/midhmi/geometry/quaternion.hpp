@@ -20,17 +20,18 @@
 
 namespace midhmi {
 
+/// Unit quaternion of a rotation: Hamilton product, (w, x, y, z) storage, active rotations.
 template <class T>
 class Quaternion {
  public:
-  using Scalar = T;
-  using Vector3 = Eigen::Matrix<T, 3, 1>;
-  using Vector4 = Eigen::Matrix<T, 4, 1>;
-  using Matrix3 = Eigen::Matrix<T, 3, 3>;
+  using Scalar = T;  ///< the component type (double, float, ceres::Jet)
+  using Vector3 = Eigen::Matrix<T, 3, 1>;  ///< a 3-vector of the scalar type
+  using Vector4 = Eigen::Matrix<T, 4, 1>;  ///< (w, x, y, z)
+  using Matrix3 = Eigen::Matrix<T, 3, 3>;  ///< a rotation matrix
 
   /// The identity rotation.
   Quaternion() noexcept : wxyz_(T(1), T(0), T(0), T(0)) {}
-  static Quaternion identity() noexcept { return Quaternion(); }
+  static Quaternion identity() noexcept { return Quaternion(); }  ///< no rotation
 
   /// Checked construction from any non-zero finite (w, x, y, z): the
   /// result is normalised. Throws InputError naming the offending values
@@ -39,6 +40,7 @@ class Quaternion {
     if (auto q = try_from_wxyz(w, x, y, z)) return *q;
     throw InputError(describe_invalid(w, x, y, z));
   }
+  /// From (w, x, y, z); normalised; InputError when not finite or of zero norm.
   static Quaternion from_wxyz(const Vector4& wxyz) { return from_wxyz(wxyz[0], wxyz[1], wxyz[2], wxyz[3]); }
 
   /// As from_wxyz, but returns nullopt instead of throwing.
@@ -72,13 +74,14 @@ class Quaternion {
     return from_unit_wxyz(cos(h), sin(h) * u.x(), sin(h) * u.y(), sin(h) * u.z());
   }
 
-  T w() const noexcept { return wxyz_[0]; }
-  T x() const noexcept { return wxyz_[1]; }
-  T y() const noexcept { return wxyz_[2]; }
-  T z() const noexcept { return wxyz_[3]; }
-  const Vector4& wxyz() const noexcept { return wxyz_; }
-  Vector3 vec() const noexcept { return wxyz_.template tail<3>(); }
+  T w() const noexcept { return wxyz_[0]; }  ///< scalar part
+  T x() const noexcept { return wxyz_[1]; }  ///< vector part, x
+  T y() const noexcept { return wxyz_[2]; }  ///< vector part, y
+  T z() const noexcept { return wxyz_[3]; }  ///< vector part, z
+  const Vector4& wxyz() const noexcept { return wxyz_; }  ///< (w, x, y, z)
+  Vector3 vec() const noexcept { return wxyz_.template tail<3>(); }  ///< (x, y, z)
 
+  /// The inverse rotation (for a unit quaternion).
   Quaternion conjugate() const noexcept { return from_unit_wxyz(w(), -x(), -y(), -z()); }
   /// For a unit quaternion the inverse is the conjugate.
   Quaternion inverse() const noexcept { return conjugate(); }
@@ -94,6 +97,7 @@ class Quaternion {
 
   /// Active rotation of a vector: q v q*, computed without building R(q).
   Vector3 operator*(const Vector3& v) const noexcept { return rotate(v); }
+  /// Rotates `v` (R(q) v), without forming the matrix.
   Vector3 rotate(const Vector3& v) const noexcept {
     const Vector3 u = vec();
     const Vector3 t = T(2) * u.cross(v);
@@ -130,6 +134,7 @@ class Quaternion {
     return from_unit_wxyz(w() / n, x() / n, y() / n, z() / n);
   }
 
+  /// The same rotation in another scalar type (e.g. float for the networks).
   template <class U>
   Quaternion<U> cast() const noexcept {
     return Quaternion<U>::from_unit_wxyz(U(w()), U(x()), U(y()), U(z()));
@@ -151,7 +156,7 @@ class Quaternion {
   Vector4 wxyz_;
 };
 
-using Quatd = Quaternion<double>;
-using Quatf = Quaternion<float>;
+using Quatd = Quaternion<double>;  ///< rotations in double: the pose and calibration code
+using Quatf = Quaternion<float>;  ///< rotations in float: the networks' inputs
 
 }  // namespace midhmi

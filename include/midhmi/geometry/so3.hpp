@@ -19,9 +19,9 @@
 namespace midhmi::so3 {
 
 template <class T>
-using Vector3 = Eigen::Matrix<T, 3, 1>;
+using Vector3 = Eigen::Matrix<T, 3, 1>;  ///< 3-vector of scalar T (rotation vectors, rad)
 template <class T>
-using Matrix3 = Eigen::Matrix<T, 3, 3>;
+using Matrix3 = Eigen::Matrix<T, 3, 3>;  ///< 3 x 3 matrix of scalar T
 
 /// Skew-symmetric matrix: hat(a) * b = a x b.
 template <class Derived>
@@ -46,6 +46,7 @@ constexpr double small_angle_sq() {
 }
 }  // namespace detail
 
+/// The rotation of rotation vector `phi_in` (angle times unit axis, rad); exact to rounding at small angles.
 template <class Derived>
 Quaternion<typename Derived::Scalar> exp(const Eigen::MatrixBase<Derived>& phi_in) noexcept {
   using T = typename Derived::Scalar;
@@ -65,6 +66,7 @@ Quaternion<typename Derived::Scalar> exp(const Eigen::MatrixBase<Derived>& phi_i
   return Quaternion<T>::from_unit_wxyz(cos(theta / T(2)), s * phi.x(), s * phi.y(), s * phi.z());
 }
 
+/// The rotation vector of `q_in`, angle in [0, pi] (rad).
 template <class T>
 Vector3<T> log(const Quaternion<T>& q_in) noexcept {
   using std::atan2;
@@ -89,11 +91,13 @@ T angle(const Quaternion<T>& q) noexcept {
   return T(2) * atan2(q.vec().norm(), abs(q.w()));
 }
 
+/// q * exp(delta): a body-frame (right) perturbation of `q` by `delta` (rad).
 template <class T, class Derived>
 Quaternion<T> plus(const Quaternion<T>& q, const Eigen::MatrixBase<Derived>& delta) noexcept {
   return q * so3::exp(delta);
 }
 
+/// log(b^-1 * a), so that plus(b, minus(a, b)) = a (rad, b's body frame).
 template <class T>
 Vector3<T> minus(const Quaternion<T>& a, const Quaternion<T>& b) noexcept {
   return so3::log(b.inverse() * a);
@@ -135,11 +139,13 @@ Matrix3<typename Derived::Scalar> left_jacobian_inverse(const Eigen::MatrixBase<
   return Matrix3<T>::Identity() - T(0.5) * k + c * k * k;
 }
 
+/// Jr(phi) = Jl(-phi): exp(phi + d) ~= exp(phi) * exp(Jr(phi) d).
 template <class Derived>
 Matrix3<typename Derived::Scalar> right_jacobian(const Eigen::MatrixBase<Derived>& phi) noexcept {
   return left_jacobian(-phi);
 }
 
+/// Jr^-1(phi): log(exp(phi) * exp(d)) ~= phi + Jr^-1(phi) d.
 template <class Derived>
 Matrix3<typename Derived::Scalar> right_jacobian_inverse(const Eigen::MatrixBase<Derived>& phi) noexcept {
   return left_jacobian_inverse(-phi);

@@ -14,6 +14,7 @@
 
 namespace midhmi::io {
 
+/// Which optional columns must be there.
 struct ImuCsvOptions {
   /// Name of the 0/1 stationarity column; read into ImuSample::stationary_label when present.
   std::string stationary_column = "stationary";
@@ -22,12 +23,13 @@ struct ImuCsvOptions {
   bool require_positions = false;   ///< error when px..pz are absent
 };
 
+/// One IMU CSV file, read and checked.
 struct ImuCsv {
-  std::string source;
-  std::vector<ImuSample> samples;
+  std::string source;  ///< the file, for messages
+  std::vector<ImuSample> samples;  ///< one per row, body frame
   std::vector<Quatd> imuworld_q_body;           ///< empty when the file has no quaternion
   std::vector<Eigen::Vector3d> positions;       ///< empty when the file has no px, py, pz
-  bool has_stationary = false;
+  bool has_stationary = false;  ///< the stationarity column was present
   double rate_hz = 0.0;                         ///< from the median sample interval
 };
 

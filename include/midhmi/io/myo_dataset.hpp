@@ -27,12 +27,16 @@ inline constexpr double kMyoRepetitionGap = 1.0;
 Recording read_myo_session(const std::filesystem::path& session_dir, const std::string& subject,
                            const std::string& session);
 
+/// Where one session of the data set lies.
 struct MyoSessionPath {
+  /// The subject and session names (e.g. "Male3", "Test0").
+  ///@{
   std::string subject, session;
-  std::filesystem::path dir;
+  ///@}
+  std::filesystem::path dir;  ///< the session's folder
 };
 
-/// Every <subject>/<session> folder of the data set, sorted.
+/// Every subject/session folder (with a classe_0.dat) of the data set, sorted; InputError when `root` is not a folder.
 std::vector<MyoSessionPath> find_myo_sessions(const std::filesystem::path& root);
 
 }  // namespace midhmi::io

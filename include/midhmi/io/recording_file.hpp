@@ -26,11 +26,14 @@ namespace midhmi::io {
 
 /// The root attribute `format` and the `version` this code reads and writes.
 inline constexpr std::string_view kRecordingFormat = "midhmi-recording";
-inline constexpr int kRecordingVersion = 1;
+inline constexpr int kRecordingVersion = 1;  ///< the recording format version this code reads and writes
 
 /// The session's description: the root attributes besides format and version.
 struct RecordingInfo {
+  /// Who, which session, which device, and free-form notes.
+  ///@{
   std::string subject, session, device, notes;
+  ///@}
 };
 
 /// Reads and validates a recording file. A file whose writer did not close
@@ -59,9 +62,13 @@ std::vector<std::string> streams_in(const Recording& recording);
 const EmgStream& require_emg(const Recording& recording, const std::filesystem::path& source);
 /// `name` is imu_hand or imu_forearm (ConfigError otherwise).
 const ImuStream& require_imu(const Recording& recording, std::string_view name, const std::filesystem::path& source);
+/// The force stream; InputError naming `source` and the streams it has when absent.
 const ForceStream& require_force(const Recording& recording, const std::filesystem::path& source);
+/// The motion capture stream; InputError naming `source` and the streams it has when absent.
 const MocapStream& require_mocap(const Recording& recording, const std::filesystem::path& source);
+/// The labels; InputError naming `source` and the streams it has when absent.
 const LabelStream& require_labels(const Recording& recording, const std::filesystem::path& source);
+/// The simulated truth; InputError naming `source` and the streams it has when absent.
 const TruthStream& require_truth(const Recording& recording, const std::filesystem::path& source);
 
 /// Writes a session as it arrives. First declare every stream (and write
@@ -88,14 +95,18 @@ class RecordingWriter {
   /// Closes the file if close() was not called, ignoring errors: call
   /// close() to learn about them.
   ~RecordingWriter();
+  /// Moves the open file; the moved-from writer may only be destroyed or assigned.
   RecordingWriter(RecordingWriter&&) noexcept;
+  /// Moves the open file; the moved-from writer may only be destroyed or assigned.
   RecordingWriter& operator=(RecordingWriter&&) noexcept;
 
   /// `layout` "rows x columns" such as "4x16", or empty; `pitch_mm` 0 when unknown.
   void declare_emg(int channels, double rate_hz, std::string layout = {}, double pitch_mm = 0.0);
   /// `name` is imu_hand or imu_forearm; acc, gyro, quat say which parts the device gives.
   void declare_imu(std::string_view name, double rate_hz, GravityMode gravity, bool acc, bool gyro, bool quat);
+  /// Declares the force stream (N), nominal rate in Hz.
   void declare_force(double rate_hz);
+  /// Declares the motion capture stream (world_p_hand m, world_q_hand), nominal rate in Hz.
   void declare_mocap(double rate_hz);
   /// The gesture names that label indices refer to.
   void declare_labels(std::vector<std::string> names);
@@ -109,7 +120,9 @@ class RecordingWriter {
   /// N timestamps and N x 3, N x 3, N x 4 blocks; a part not declared takes an empty (0-row) matrix.
   void append_imu(std::string_view name, std::span<const double> t, const Eigen::Ref<const Rows<double>>& acc,
                   const Eigen::Ref<const Rows<double>>& gyro, const Eigen::Ref<const Rows<double>>& quat);
+  /// N timestamps and N forces (N).
   void append_force(std::span<const double> t, std::span<const double> value);
+  /// N timestamps, an N x 3 block of positions (m) and an N x 4 block of quaternions (w, x, y, z).
   void append_mocap(std::span<const double> t, const Eigen::Ref<const Rows<double>>& position,
                     const Eigen::Ref<const Rows<double>>& quat);
   /// Label intervals [t_start, t_end) with indices into the declared names.
@@ -123,7 +136,7 @@ class RecordingWriter {
   /// Writes what is left and closes the file; the object is then inert.
   void close();
 
-  const std::filesystem::path& path() const noexcept;
+  const std::filesystem::path& path() const noexcept;  ///< the file being written
 
  private:
   struct Impl;

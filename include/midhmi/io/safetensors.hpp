@@ -42,10 +42,10 @@ concept TensorElement =
 /// One tensor of a file. `bytes` are the raw little-endian elements,
 /// row-major, not necessarily aligned for the element type.
 struct TensorView {
-  std::string name;
-  Dtype dtype = Dtype::F32;
-  std::vector<std::int64_t> shape;  // [] for a scalar
-  std::span<const std::uint8_t> bytes;
+  std::string name;  ///< unique within a file
+  Dtype dtype = Dtype::F32;  ///< element type of bytes
+  std::vector<std::int64_t> shape;  ///< dimensions; [] for a scalar
+  std::span<const std::uint8_t> bytes;  ///< raw little-endian elements, row-major (not necessarily aligned)
 
   /// Product of the shape (1 for a scalar, 0 when a dimension is 0).
   /// Always valid for a view from a SafetensorsFile; ConfigError for a
@@ -64,6 +64,7 @@ class SafetensorsFile {
   /// std::bad_alloc), whatever the bytes are.
   static SafetensorsFile parse(std::vector<std::uint8_t> bytes, std::string source);
 
+  /// The file name (or `source` given to parse()), for messages.
   const std::string& source() const noexcept { return source_; }
   /// The string map `__metadata__`; empty when the file has none.
   const std::map<std::string, std::string>& metadata() const noexcept { return metadata_; }

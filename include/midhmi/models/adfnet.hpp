@@ -18,9 +18,11 @@
 
 namespace midhmi::models {
 
+/// ADF-Net, the gesture network: sEMG and wrist quaternion windows to class logits; forward() allocates nothing.
 template <class T = float>
 class AdfNet {
  public:
+  /// ConfigError naming the key when `config` is invalid; buffers sized for 150-sample windows.
   explicit AdfNet(const AdfConfig& config)
       : c_(config), norm_(config.emg_channels), fc1_(config.fused_channels(), config.hidden),
         fc2_(config.hidden, int(config.classes.size())), z_(config.fused_channels()), h_(config.hidden) {
@@ -39,8 +41,8 @@ class AdfNet {
     prepare(150);
   }
 
-  const AdfConfig& config() const noexcept { return c_; }
-  int classes() const noexcept { return int(c_.classes.size()); }
+  const AdfConfig& config() const noexcept { return c_; }  ///< as constructed
+  int classes() const noexcept { return int(c_.classes.size()); }  ///< logits per window
 
   /// Floating-point operations of one window of t samples (a multiply-add
   /// counts 2; convolutions, attention and the head; elementwise work
@@ -73,6 +75,7 @@ class AdfNet {
     return s;
   }
 
+  /// Reads the tensors under `prefix` (as describe() lists them; check_tensors() has checked them).
   void load(const nn::ParamSource& src, const std::string& prefix = "adf") {
     norm_.load(nn::join(prefix, "norm"), src);
     if (fe_data_) fe_data_->load(nn::join(prefix, "fe_data"), src);
@@ -101,7 +104,7 @@ class AdfNet {
     if (fe_emg_) fe_emg_->prepare(max_t);
     if (fe_quat_) fe_quat_->prepare(max_t);
   }
-  int prepared_length() const noexcept { return max_t_; }
+  int prepared_length() const noexcept { return max_t_; }  ///< the longest window forward() accepts, samples
 
   /// emg: raw sEMG, Cs x T (T <= prepared length); quat: wrist quaternion,
   /// 4 x T (any sign); logits: classes().

@@ -8,16 +8,20 @@
 
 namespace midhmi::models {
 
+/// The sEMG min-max normalisation of the model contract, per channel, with the model file's buffers.
 template <class T>
 class EmgMinMax {
  public:
   EmgMinMax() = default;
+  /// Identity normalisation (min 0, range 1) until load().
   explicit EmgMinMax(int channels) : min_(nn::Vec<T>::Zero(channels)), range_(nn::Vec<T>::Ones(channels)) {}
 
+  /// Appends the two buffers (emg_min, emg_max; one value per channel) under `prefix`.
   void describe(const std::string& prefix, nn::ParamSpecs& out) const {
     out.push_back({nn::join(prefix, "emg_min"), {min_.size()}, false, false, "emg_channels"});
     out.push_back({nn::join(prefix, "emg_max"), {min_.size()}, false, false, "emg_channels"});
   }
+  /// Reads emg_min and emg_max under `prefix`.
   void load(const std::string& prefix, const nn::ParamSource& src) {
     const auto lo = src.values(nn::join(prefix, "emg_min"));
     const auto hi = src.values(nn::join(prefix, "emg_max"));

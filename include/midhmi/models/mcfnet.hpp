@@ -20,9 +20,11 @@
 
 namespace midhmi::models {
 
+/// MCF-Net, the grasp-force network of one gesture: windows to newtons, with an LSTM state across windows.
 template <class T = float>
 class McfNet {
  public:
+  /// ConfigError naming the key when `config` is invalid; buffers sized for 150-sample windows.
   explicit McfNet(const McfConfig& config)
       : c_(config), norm_(config.emg_channels), fe_emg_(config.emg_channels, config.kernel, config.fe_blocks),
         fuse1_(config.fused_channels(), config.fused_channels(), config.kernel),
@@ -38,7 +40,7 @@ class McfNet {
     prepare(150);
   }
 
-  const McfConfig& config() const noexcept { return c_; }
+  const McfConfig& config() const noexcept { return c_; }  ///< as constructed
 
   /// Floating-point operations of one window step of t samples (as AdfNet::flops).
   double flops(int t) const noexcept {
@@ -52,6 +54,7 @@ class McfNet {
     return f;
   }
 
+  /// The tensors this network reads, with their shapes, under `prefix` ("mcf.<gesture>").
   nn::ParamSpecs describe(const std::string& prefix) const {
     nn::ParamSpecs s;
     const std::string why = "network '" + prefix + "' config";
@@ -69,6 +72,7 @@ class McfNet {
     return s;
   }
 
+  /// Reads the tensors under `prefix` (as describe() lists them; check_tensors() has checked them).
   void load(const nn::ParamSource& src, const std::string& prefix) {
     norm_.load(nn::join(prefix, "norm"), src);
     force_scale_ = T(src.values(nn::join(prefix, "norm.force_scale"))[0]);
@@ -83,6 +87,7 @@ class McfNet {
     out_.load(nn::join(prefix, "out"), src);
   }
 
+  /// Sizes every buffer for windows of up to max_t samples.
   void prepare(int max_t) {
     const int cs = c_.emg_channels, c = c_.fused_channels();
     max_t_ = max_t;
@@ -94,7 +99,7 @@ class McfNet {
     if (tatt_emg_) tatt_emg_->prepare(max_t);
     if (tatt_quat_) tatt_quat_->prepare(max_t);
   }
-  int prepared_length() const noexcept { return max_t_; }
+  int prepared_length() const noexcept { return max_t_; }  ///< the longest window forward() accepts, samples
 
   /// One window: raw sEMG Cs x T and wrist quaternion 4 x T (ignored by
   /// emg_only). Advances the LSTM state; returns the force in newtons.
@@ -119,9 +124,11 @@ class McfNet {
     return y_[0] * force_scale_ + force_offset_;
   }
 
+  /// Zeroes the LSTM state: at each transition into this gesture.
   void reset_state() noexcept { lstm_.reset(); }
-  const nn::Vec<T>& h() const noexcept { return lstm_.h(); }
-  const nn::Vec<T>& c() const noexcept { return lstm_.c(); }
+  const nn::Vec<T>& h() const noexcept { return lstm_.h(); }  ///< the LSTM's hidden state
+  const nn::Vec<T>& c() const noexcept { return lstm_.c(); }  ///< the LSTM's cell state
+  /// Sets the LSTM state (h, c), e.g. to resume a sequence.
   void set_state(nn::VecIn<T> h, nn::VecIn<T> c) noexcept { lstm_.set_state(h, c); }
 
  private:

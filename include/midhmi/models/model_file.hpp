@@ -23,23 +23,26 @@
 
 namespace midhmi::models {
 
+/// The sEMG window the networks were trained on: length and step in samples at rate_hz.
 struct WindowSpec {
   double rate_hz = 2000.0;  ///< sEMG rate the window is counted in
   int length = 150;         ///< samples (75 ms at 2 kHz)
   int step = 75;            ///< samples (37.5 ms)
 };
 
+/// The model file's `__metadata__.midhmi`: configs, preprocessing, window, calibration, wrist form.
 struct ModelMetadata {
-  int format = 1;
+  int format = 1;  ///< version of the model contract
   nlohmann::json networks = nlohmann::json::object();       ///< prefix -> config (with "type")
   nlohmann::json preprocessing = nlohmann::json::object();  ///< causal sEMG filters, in order; {} = none
-  WindowSpec window;
+  WindowSpec window;  ///< window length and step
   Quatd q_offset;                                           ///< calibration.q_offset (identity when absent)
-  WristForm wrist = WristForm::relative;
+  WristForm wrist = WristForm::relative;  ///< how the wrist quaternion is formed from the two IMUs
   nlohmann::json extra = nlohmann::json::object();          ///< any other keys (training provenance, ...), kept
 
   /// Parses `__metadata__.midhmi`; InputError naming `source` and the key.
   static ModelMetadata parse(const std::string& text, const std::string& source);
+  /// The metadata as JSON text, as written into a model file.
   std::string to_json_string() const;
 };
 
@@ -49,6 +52,7 @@ void check_tensors(const io::SafetensorsFile& file, const nn::ParamSpecs& specs)
 /// Tensor values of a checked file, for the layers' load().
 class FileParams final : public nn::ParamSource {
  public:
+  /// Reads from `file`, which must outlive this object.
   explicit FileParams(const io::SafetensorsFile& file) : file_(file) {}
   std::vector<double> values(const std::string& name) const override { return file_.values<double>(name); }
 
@@ -60,8 +64,10 @@ class FileParams final : public nn::ParamSource {
 template <class T = float>
 class Model {
  public:
+  /// Reads and checks a model file; InputError naming the file and the first bad tensor or key.
   static Model load(const std::filesystem::path& path) { return from_file(io::SafetensorsFile::read(path)); }
 
+  /// Builds every network the metadata names and loads it; InputError naming `file` and the problem.
   static Model from_file(const io::SafetensorsFile& file) {
     Model m;
     m.source_ = file.source();
@@ -96,20 +102,23 @@ class Model {
     return m;
   }
 
-  const std::string& source() const noexcept { return source_; }
-  const ModelMetadata& metadata() const noexcept { return meta_; }
+  const std::string& source() const noexcept { return source_; }  ///< the file it was read from
+  const ModelMetadata& metadata() const noexcept { return meta_; }  ///< its `__metadata__.midhmi`
 
+  /// The gesture network, or nullptr when the file has none.
   AdfNet<T>* adf() noexcept { return adf_.get(); }
   /// The force network of a grasp gesture, or nullptr.
   McfNet<T>* mcf(const std::string& gesture) noexcept {
     auto it = mcf_.find(gesture);
     return it == mcf_.end() ? nullptr : it->second.get();
   }
+  /// The gestures that have a force network, in name order.
   std::vector<std::string> mcf_gestures() const {
     std::vector<std::string> g;
     for (const auto& [name, net] : mcf_) g.push_back(name);
     return g;
   }
+  /// The stationarity MLP, or nullptr when the file has none (or it was taken).
   StationarityMlp<T>* zupt() noexcept { return zupt_.get(); }
   /// Moves the stationarity MLP out, e.g. into a HandPoseEstimator.
   std::unique_ptr<StationarityMlp<T>> take_zupt() noexcept { return std::move(zupt_); }

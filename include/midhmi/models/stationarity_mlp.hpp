@@ -12,15 +12,20 @@
 
 namespace midhmi::models {
 
+/// The model file's stationarity MLP as a StationarityDetector: six IMU samples in, at rest or not out.
 template <class T = float>
 class StationarityMlp final : public StationarityDetector {
  public:
+  /// Inputs (6 samples x acc, gyro) and samples read.
+  ///@{
   static constexpr int kInputs = 36, kSamples = 6;
+  ///@}
 
   StationarityMlp()
       : mean_(nn::Vec<T>::Zero(kInputs)), inv_std_(nn::Vec<T>::Ones(kInputs)), fc1_(36, 64), fc2_(64, 128), fc3_(128, 64),
         fc4_(64, 2), x_(kInputs), h1_(64), h2_(128), h3_(64), logits_(2) {}
 
+  /// The tensors this network reads, with their shapes, under `prefix`.
   nn::ParamSpecs describe(const std::string& prefix = "zupt") const {
     nn::ParamSpecs s;
     s.push_back({nn::join(prefix, "norm.mean"), {kInputs}, false, false, "the contract's 36 inputs"});
@@ -32,6 +37,7 @@ class StationarityMlp final : public StationarityDetector {
     return s;
   }
 
+  /// Reads the tensors under `prefix` (as describe() lists them).
   void load(const nn::ParamSource& src, const std::string& prefix = "zupt") {
     const auto m = src.values(nn::join(prefix, "norm.mean"));
     const auto sd = src.values(nn::join(prefix, "norm.std"));

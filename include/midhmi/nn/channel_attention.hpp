@@ -8,21 +8,25 @@
 
 namespace midhmi::nn {
 
+/// Channel attention (squeeze and excitation): channels reweighted by a gate computed from their means over time.
 template <class T>
 class ChannelAttention {
  public:
   ChannelAttention() = default;
+  /// Hidden width max(1, channels / reduction), as PyTorch's integer division gives.
   ChannelAttention(int channels, int reduction)
       : c_(channels), enc_(channels, std::max(1, channels / reduction)), dec_(std::max(1, channels / reduction), channels),
         z_(channels), h_(std::max(1, channels / reduction)), a_(channels) {}
 
-  int channels() const noexcept { return c_; }
-  int hidden() const noexcept { return enc_.out_features(); }
+  int channels() const noexcept { return c_; }  ///< C
+  int hidden() const noexcept { return enc_.out_features(); }  ///< max(1, C / reduction)
 
+  /// Appends the tensors it reads under `prefix` (PyTorch names and shapes); `why` explains the shapes in errors.
   void describe(const std::string& prefix, ParamSpecs& out, const std::string& why = "") const {
     enc_.describe(join(prefix, "enc"), out, why);
     dec_.describe(join(prefix, "dec"), out, why);
   }
+  /// Reads its tensors under `prefix` from `src` (checked against describe() first).
   void load(const std::string& prefix, const ParamSource& src) {
     enc_.load(join(prefix, "enc"), src);
     dec_.load(join(prefix, "dec"), src);
@@ -38,6 +42,7 @@ class ChannelAttention {
     f.array().colwise() *= a_.array();  // coefficient-wise: no temporary
   }
 
+  /// The gate a of the last forward(), one per channel (for inspection).
   const Vec<T>& last_weights() const noexcept { return a_; }
 
  private:

@@ -15,25 +15,30 @@
 
 namespace midhmi::nn {
 
+/// Conv1d with PyTorch's semantics (zero padding k/2, stride 1), as k small matrix products.
 template <class T>
 class Conv1d {
  public:
   Conv1d() = default;
+  /// Zero weights and bias until load() or set_weight().
   Conv1d(int in_channels, int out_channels, int kernel)
       : in_(in_channels), out_(out_channels), k_(kernel), taps_(kernel, Mat<T>::Zero(out_channels, in_channels)),
         bias_(Vec<T>::Zero(out_channels)) {}
 
-  int in_channels() const noexcept { return in_; }
-  int out_channels() const noexcept { return out_; }
-  int kernel() const noexcept { return k_; }
-  int padding() const noexcept { return k_ / 2; }
+  int in_channels() const noexcept { return in_; }  ///< input channels
+  int out_channels() const noexcept { return out_; }  ///< output channels
+  int kernel() const noexcept { return k_; }  ///< taps, samples
+  int padding() const noexcept { return k_ / 2; }  ///< zero samples added on each side: kernel() / 2
+  /// Output samples for t input samples (t for an odd kernel).
   int output_length(int t) const noexcept { return t + 2 * padding() - k_ + 1; }
 
+  /// Appends the tensors it reads under `prefix` (PyTorch names and shapes); `why` explains the shapes in errors.
   void describe(const std::string& prefix, ParamSpecs& out, const std::string& why = "") const {
     out.push_back({join(prefix, "weight"), {out_, in_, k_}, false, false, why});
     out.push_back({join(prefix, "bias"), {out_}, false, false, why});
   }
 
+  /// Reads its tensors under `prefix` from `src` (checked against describe() first).
   void load(const std::string& prefix, const ParamSource& src) {
     set_weight(src.values(join(prefix, "weight")));
     const auto b = src.values(join(prefix, "bias"));
@@ -46,7 +51,7 @@ class Conv1d {
       for (int i = 0; i < in_; ++i)
         for (int j = 0; j < k_; ++j) taps_[j](o, i) = T(w[(std::size_t(o) * in_ + i) * k_ + j]);
   }
-  void set_bias(const Vec<T>& b) { bias_ = b; }
+  void set_bias(const Vec<T>& b) { bias_ = b; }  ///< one per output channel
 
   /// Folds a following BatchNorm (y' = y * scale + shift per channel) into
   /// the weights, so that inference pays nothing for it.
@@ -71,8 +76,8 @@ class Conv1d {
     }
   }
 
-  const Mat<T>& tap(int j) const noexcept { return taps_[j]; }
-  const Vec<T>& bias() const noexcept { return bias_; }
+  const Mat<T>& tap(int j) const noexcept { return taps_[j]; }  ///< the weights of tap j, out x in
+  const Vec<T>& bias() const noexcept { return bias_; }  ///< one per output channel
 
  private:
   int in_ = 0, out_ = 0, k_ = 1;

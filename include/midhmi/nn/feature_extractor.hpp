@@ -7,25 +7,30 @@
 
 namespace midhmi::nn {
 
+/// The contract's feature extractor: `blocks` ResBlocks in sequence; preserves C x T.
 template <class T>
 class FeatureExtractor {
  public:
   FeatureExtractor() = default;
+  /// ConfigError for fewer than one block or an even kernel.
   FeatureExtractor(int channels, int kernel, int blocks) : c_(channels) {
     if (blocks < 1) throw ConfigError("FE needs at least one block (got " + std::to_string(blocks) + ")");
     for (int b = 0; b < blocks; ++b) blocks_.emplace_back(channels, kernel);
   }
 
-  int channels() const noexcept { return c_; }
+  int channels() const noexcept { return c_; }  ///< C
 
+  /// Appends the tensors it reads under `prefix` (PyTorch names and shapes); `why` explains the shapes in errors.
   void describe(const std::string& prefix, ParamSpecs& out, const std::string& why = "") const {
     for (std::size_t b = 0; b < blocks_.size(); ++b) blocks_[b].describe(join(prefix, "blocks." + std::to_string(b)), out, why);
   }
 
+  /// Reads its tensors under `prefix` from `src` (checked against describe() first).
   void load(const std::string& prefix, const ParamSource& src) {
     for (std::size_t b = 0; b < blocks_.size(); ++b) blocks_[b].load(join(prefix, "blocks." + std::to_string(b)), src);
   }
 
+  /// Sizes the buffers for windows of up to max_t samples (forward() then allocates nothing).
   void prepare(int max_t) {
     for (auto& b : blocks_) b.prepare(max_t);
     ping_.resize(c_, max_t);

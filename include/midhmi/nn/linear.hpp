@@ -5,21 +5,25 @@
 
 namespace midhmi::nn {
 
+/// Linear layer (PyTorch): y = W x + b, W out x in.
 template <class T>
 class Linear {
  public:
   Linear() = default;
+  /// Zero weights and bias until load().
   Linear(int in_features, int out_features)
       : in_(in_features), out_(out_features), w_(Mat<T>::Zero(out_features, in_features)), b_(Vec<T>::Zero(out_features)) {}
 
-  int in_features() const noexcept { return in_; }
-  int out_features() const noexcept { return out_; }
+  int in_features() const noexcept { return in_; }  ///< inputs
+  int out_features() const noexcept { return out_; }  ///< outputs
 
+  /// Appends the tensors it reads under `prefix` (PyTorch names and shapes); `why` explains the shapes in errors.
   void describe(const std::string& prefix, ParamSpecs& out, const std::string& why = "") const {
     out.push_back({join(prefix, "weight"), {out_, in_}, false, false, why});
     out.push_back({join(prefix, "bias"), {out_}, false, false, why});
   }
 
+  /// Reads its tensors under `prefix` from `src` (checked against describe() first).
   void load(const std::string& prefix, const ParamSource& src) {
     const auto w = src.values(join(prefix, "weight"));
     const auto b = src.values(join(prefix, "bias"));
@@ -36,8 +40,8 @@ class Linear {
     y.noalias() += w_ * x;
   }
 
-  const Mat<T>& weight() const noexcept { return w_; }
-  const Vec<T>& bias() const noexcept { return b_; }
+  const Mat<T>& weight() const noexcept { return w_; }  ///< out x in
+  const Vec<T>& bias() const noexcept { return b_; }  ///< out
 
  private:
   int in_ = 0, out_ = 0;

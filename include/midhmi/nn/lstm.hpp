@@ -10,18 +10,21 @@
 
 namespace midhmi::nn {
 
+/// One-layer LSTM with PyTorch's parameters and gate order; one time step per call, the state kept.
 template <class T>
 class Lstm {
  public:
   Lstm() = default;
+  /// Zero weights and state until load().
   Lstm(int input_size, int hidden_size)
       : in_(input_size), h_size_(hidden_size), w_ih_(Mat<T>::Zero(4 * hidden_size, input_size)),
         w_hh_(Mat<T>::Zero(4 * hidden_size, hidden_size)), b_(Vec<T>::Zero(4 * hidden_size)), gates_(4 * hidden_size),
         h_(Vec<T>::Zero(hidden_size)), c_(Vec<T>::Zero(hidden_size)) {}
 
-  int input_size() const noexcept { return in_; }
-  int hidden_size() const noexcept { return h_size_; }
+  int input_size() const noexcept { return in_; }  ///< inputs per step
+  int hidden_size() const noexcept { return h_size_; }  ///< units of h and c
 
+  /// Appends the tensors it reads under `prefix` (PyTorch names and shapes); `why` explains the shapes in errors.
   void describe(const std::string& prefix, ParamSpecs& out, const std::string& why = "") const {
     out.push_back({join(prefix, "weight_ih_l0"), {4 * h_size_, in_}, false, false, why});
     out.push_back({join(prefix, "weight_hh_l0"), {4 * h_size_, h_size_}, false, false, why});
@@ -29,6 +32,7 @@ class Lstm {
     out.push_back({join(prefix, "bias_hh_l0"), {4 * h_size_}, false, false, why});
   }
 
+  /// Reads its tensors under `prefix` from `src` (checked against describe() first).
   void load(const std::string& prefix, const ParamSource& src) {
     const auto wih = src.values(join(prefix, "weight_ih_l0"));
     const auto whh = src.values(join(prefix, "weight_hh_l0"));
@@ -56,12 +60,14 @@ class Lstm {
     return h_;
   }
 
+  /// Zeroes h and c (at a gesture transition).
   void reset() noexcept {
     h_.setZero();
     c_.setZero();
   }
-  const Vec<T>& h() const noexcept { return h_; }
-  const Vec<T>& c() const noexcept { return c_; }
+  const Vec<T>& h() const noexcept { return h_; }  ///< hidden state
+  const Vec<T>& c() const noexcept { return c_; }  ///< cell state
+  /// Sets the state, e.g. to resume a sequence (sizes hidden_size()).
   void set_state(VecIn<T> h, VecIn<T> c) noexcept {
     h_ = h;
     c_ = c;

@@ -10,6 +10,7 @@
 
 namespace midhmi::nn {
 
+/// One tensor a layer reads: its name, shape and dtype kind, and why the shape is what it is.
 struct ParamSpec {
   std::string name;                 ///< full name, e.g. "adf.fe_data.blocks.0.conv1.weight"
   std::vector<std::int64_t> shape;  ///< PyTorch shape
@@ -18,8 +19,9 @@ struct ParamSpec {
   std::string why;                  ///< where the shape comes from, for error messages ("kernel 5")
 };
 
-using ParamSpecs = std::vector<ParamSpec>;
+using ParamSpecs = std::vector<ParamSpec>;  ///< the tensors a network reads, in the order described
 
+/// Where layers read their parameters from (a checked model file), without knowing its format.
 class ParamSource {
  public:
   virtual ~ParamSource() = default;

@@ -12,16 +12,19 @@
 
 namespace midhmi::nn {
 
+/// The contract's residual block: two Conv1d + BatchNorm (folded at load), ReLU, and the skip connection.
 template <class T>
 class ResBlock {
  public:
   ResBlock() = default;
+  /// ConfigError for an even kernel (the residual sum needs T preserved).
   ResBlock(int channels, int kernel) : c_(channels), conv1_(channels, channels, kernel), conv2_(channels, channels, kernel) {
     if (kernel % 2 == 0) throw ConfigError("ResBlock needs an odd kernel (got " + std::to_string(kernel) + ")");
   }
 
-  int channels() const noexcept { return c_; }
+  int channels() const noexcept { return c_; }  ///< C
 
+  /// Appends the tensors it reads under `prefix` (PyTorch names and shapes); `why` explains the shapes in errors.
   void describe(const std::string& prefix, ParamSpecs& out, const std::string& why = "") const {
     conv1_.describe(join(prefix, "conv1"), out, why);
     BatchNorm1d<T>(c_).describe(join(prefix, "bn1"), out, why);
@@ -29,6 +32,7 @@ class ResBlock {
     BatchNorm1d<T>(c_).describe(join(prefix, "bn2"), out, why);
   }
 
+  /// Reads its tensors under `prefix` from `src` (checked against describe() first).
   void load(const std::string& prefix, const ParamSource& src) {
     conv1_.load(join(prefix, "conv1"), src);
     conv2_.load(join(prefix, "conv2"), src);
@@ -39,6 +43,7 @@ class ResBlock {
     conv2_.fold_affine(bn2.scale(), bn2.shift());
   }
 
+  /// Sizes the buffer for windows of up to max_t samples (forward() then allocates nothing).
   void prepare(int max_t) { tmp_.resize(c_, max_t); }
 
   /// x, y: c x T, T <= the prepared length; y must not alias x.

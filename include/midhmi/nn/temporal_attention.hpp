@@ -8,19 +8,24 @@
 
 namespace midhmi::nn {
 
+/// Temporal attention: samples reweighted by a gate convolved from the channel mean, f * a + f.
 template <class T>
 class TemporalAttention {
  public:
   TemporalAttention() = default;
+  /// ConfigError for an even kernel (the gate must have T samples).
   explicit TemporalAttention(int kernel) : conv_(1, 1, kernel) {
     if (kernel % 2 == 0) throw ConfigError("TemporalAttention needs an odd kernel (got " + std::to_string(kernel) + ")");
   }
 
+  /// Appends the tensors it reads under `prefix` (PyTorch names and shapes); `why` explains the shapes in errors.
   void describe(const std::string& prefix, ParamSpecs& out, const std::string& why = "") const {
     conv_.describe(join(prefix, "conv"), out, why);
   }
+  /// Reads its tensors under `prefix` from `src` (checked against describe() first).
   void load(const std::string& prefix, const ParamSource& src) { conv_.load(join(prefix, "conv"), src); }
 
+  /// Sizes the buffers for windows of up to max_t samples (forward() then allocates nothing).
   void prepare(int max_t) {
     d_.resize(1, max_t);
     a_.resize(1, max_t);

@@ -9,23 +9,25 @@
 
 namespace midhmi::nn {
 
+/// A C x T window, column-major: column t holds every channel at time t.
 template <class T>
 using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
 template <class T>
-using Vec = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+using Vec = Eigen::Matrix<T, Eigen::Dynamic, 1>;  ///< column vector
 template <class T>
-using RowVec = Eigen::Matrix<T, 1, Eigen::Dynamic>;
+using RowVec = Eigen::Matrix<T, 1, Eigen::Dynamic>;  ///< row vector
 /// Views that accept a matrix or a leftCols(T) block of a prepared buffer
 /// without copying.
 template <class T>
 using In = Eigen::Ref<const Mat<T>>;
 template <class T>
-using Out = Eigen::Ref<Mat<T>>;
+using Out = Eigen::Ref<Mat<T>>;  ///< writable view, as In
 template <class T>
-using VecIn = Eigen::Ref<const Vec<T>>;
+using VecIn = Eigen::Ref<const Vec<T>>;  ///< read-only view of a vector or a segment
 template <class T>
-using VecOut = Eigen::Ref<Vec<T>>;
+using VecOut = Eigen::Ref<Vec<T>>;  ///< writable view of a vector or a segment
 
+/// max(x, 0) in place; takes writable expressions (blocks), like sigmoid_inplace().
 template <class Derived>
 void relu_inplace(const Eigen::MatrixBase<Derived>& x_) noexcept {
   auto& x = const_cast<Eigen::MatrixBase<Derived>&>(x_);

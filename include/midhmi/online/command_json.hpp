@@ -29,23 +29,42 @@ void format_command(std::string& line, const DecoderOutput& o, std::span<const s
 
 /// One command line read back.
 struct Command {
+  /// Seconds, session time (DecoderOutput::t).
   double t = 0;
+  /// Window index, -1 for a hold.
   long window = -1;
+  /// DecoderOutput::valid.
   bool valid = false;
+  /// Names of the DecoderFlag bits set.
   std::vector<std::string> flags;
+  /// Why the command holds, in words (empty when valid).
   std::string reason;
+  /// ADF-Net's arg-max class index of this window.
   int predicted = -1;
+  /// The debounced gesture's class name.
   std::string gesture;
+  /// The debounced gesture's class index.
   int gesture_index = 0;
   std::vector<std::pair<std::string, double>> probabilities;  ///< in the model's class order
+  /// MCF-Net's estimate and the grip command after the policy, N.
+  ///@{
   double force_estimate = 0, grip_force = 0;
+  ///@}
+  /// DecoderOutput::pose_valid.
   bool pose_valid = false;
+  /// Metres, world frame.
   Eigen::Vector3d hand_position = Eigen::Vector3d::Zero();
+  /// W_q_H.
   Quatd hand_orientation;
+  /// Metres, world frame, since the last output.
   Eigen::Vector3d delta_p = Eigen::Vector3d::Zero();
+  /// Metres, world frame: the commanded p_Rc(t+1).
   Eigen::Vector3d robot_position = Eigen::Vector3d::Zero();
+  /// W_q_Rc(t+1).
   Quatd robot_orientation;
+  /// CommandContext::concealed.
   long concealed = 0;
+  /// CommandContext::latency_s.
   std::optional<double> latency_s;
 };
 

@@ -12,6 +12,7 @@
 
 namespace midhmi::online {
 
+/// Where a Session sends each DecoderOutput: a JSON-lines stream, a callback, ROS 2 topics.
 class CommandSink {
  public:
   virtual ~CommandSink() = default;
@@ -24,6 +25,7 @@ class CommandSink {
 /// Each output as one JSON line (docs/protocols.md) on a byte sink.
 class JsonLinesSink final : public CommandSink {
  public:
+  /// Writes to `sink`, which must outlive this object.
   explicit JsonLinesSink(transport::ByteSink& sink) : sink_(sink) {}
   void send(const DecoderOutput& out, std::span<const std::string> classes, const CommandContext& context) override {
     format_command(line_, out, classes, context);
@@ -38,7 +40,9 @@ class JsonLinesSink final : public CommandSink {
 /// Each output to a function (offline decoding, tests).
 class CallbackSink final : public CommandSink {
  public:
+  /// Called with each output and its context, on the session's thread.
   using Callback = std::function<void(const DecoderOutput&, const CommandContext&)>;
+  /// Takes `f`, called with every output on the session's thread.
   explicit CallbackSink(Callback f) : f_(std::move(f)) {}
   void send(const DecoderOutput& out, std::span<const std::string>, const CommandContext& context) override { f_(out, context); }
 

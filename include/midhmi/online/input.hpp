@@ -19,6 +19,7 @@ const char* role_name(StreamRole r) noexcept;
 
 /// What pushing a sample did, with what the session records of it.
 struct Pushed {
+  /// The Decoder's verdict on the sample.
   Admission admission = Admission::accepted;
   /// Host time its bytes arrived (seconds of the session's clock); NaN for
   /// recorded samples, which have no arrival.
@@ -26,9 +27,11 @@ struct Pushed {
   bool concealed = false;  ///< an sEMG sample repeated in place of a lost frame's
 };
 
+/// One stream feeding a Session: a live link or a recording's samples, merged by session time.
 class Input {
  public:
   virtual ~Input() = default;
+  /// Which Decoder push the samples go to.
   virtual StreamRole role() const noexcept = 0;
   /// Where the samples come from (a URL, a file), for messages.
   virtual const std::string& name() const noexcept = 0;
@@ -37,6 +40,7 @@ class Input {
   /// stream's samples from its reader thread); returns how many. Called by
   /// the session before each merge.
   virtual long collect() { return 0; }
+  /// No sample queued now (more may come unless ended()).
   virtual bool empty() const noexcept = 0;
   /// Session time of the oldest queued sample (not empty()).
   virtual double front_t() const noexcept = 0;

@@ -19,9 +19,12 @@ namespace midhmi::online {
 /// "hand" and "forearm" (LP-BUS), "commands" (JSON lines). ConfigError for
 /// any other name.
 struct LinkIdentity {
+  /// The link id bound into every authenticated frame.
   std::uint32_t link;
+  /// The payload protocol bound into every authenticated frame.
   drivers::auth::Content content;
 };
+/// The identity of stream name `stream`; ConfigError for an unknown name.
 LinkIdentity link_identity(const std::string& stream);
 
 /// A verifier for a stream's link; a datagram link accepts counters
@@ -33,11 +36,15 @@ drivers::auth::Verifier make_verifier(const LinkKey& key, const std::string& str
 /// a restarted sender never repeats one.
 class SigningSink final : public transport::ByteSink {
  public:
+  /// Signs what is written with `key` for stream `stream` (ConfigError for an unknown name) and writes to `inner`.
   SigningSink(std::unique_ptr<transport::ByteSink> inner, const LinkKey& key, const std::string& stream);
   void write(std::span<const std::uint8_t> bytes) override;
+  /// Of the inner sink.
   long dropped_bytes() const noexcept override { return inner_->dropped_bytes(); }
   long dropped_messages() const noexcept override { return inner_->dropped_messages(); }
+  /// The inner sink's.
   const std::string& name() const noexcept override { return inner_->name(); }
+  /// The inner sink's.
   transport::LinkCounters link_counters() const noexcept override { return inner_->link_counters(); }
   bool flush(std::chrono::milliseconds timeout) override { return inner_->flush(timeout); }
 

@@ -9,19 +9,24 @@
 
 namespace midhmi::online {
 
+/// A live stream (a StreamReader's thread) as a Session input.
 class LiveInput final : public Input {
  public:
   /// Opens the stream (midhmi::Error naming the URL when it cannot be); its
   /// thread starts with start().
   LiveInput(StreamRole role, const std::string& url, const ReaderConfig& config, Inbox& inbox);
 
+  /// Starts the reader's thread.
   void start() { reader_.start(); }
+  /// Stops and joins the reader's thread (the queue keeps what arrived).
   void stop() { reader_.stop(); }
 
+  /// As constructed.
   StreamRole role() const noexcept override { return reader_.role(); }
   const std::string& name() const noexcept override { return reader_.url(); }
   /// Under the inbox lock (the session holds it when it calls this).
   long collect() override;
+  /// No sample queued now.
   bool empty() const noexcept override { return queue_.empty(); }
   double front_t() const noexcept override { return queue_.front()[0]; }
   Pushed push_front(Decoder& decoder) noexcept override;
@@ -32,9 +37,11 @@ class LiveInput final : public Input {
   /// The oldest queued sample as it arrived (kRowHeader layout), and its
   /// removal without a Decoder (tools that inspect a stream).
   const SampleRow& front_row() const noexcept { return queue_.front(); }
+  /// Drops the oldest queued sample.
   void pop_front() noexcept { queue_.pop_front(); }
   /// The reader's counters as of the last collect().
   const ReaderCounters& counters() const noexcept { return counters_; }
+  /// Samples queued, not yet pushed.
   std::size_t queued() const noexcept { return queue_.size(); }
 
  private:

@@ -30,6 +30,7 @@
 
 namespace midhmi::online {
 
+/// Where and how the ROS 2 topics appear: namespace, frame, DDS domain and Cyclone configuration.
 struct Ros2Options {
   std::string ns = "/midhmi";      ///< ROS 2 namespace of the topics
   std::string frame_id = "world";  ///< header.frame_id of the poses; robot_pose must be in it too
@@ -44,11 +45,14 @@ struct Ros2Options {
 /// A robot pose received on robot_pose, checked: finite position, the
 /// orientation normalised (a zero or non-finite quaternion is refused).
 struct RobotPose {
+  /// Metres, in frame_id.
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  /// The orientation, in frame_id.
   Quatd orientation;
   double stamp_s = 0;  ///< its header stamp, seconds since the epoch
 };
 
+/// What the publisher did since construction.
 struct Ros2Counters {
   long outputs = 0;         ///< DecoderOutputs published (one message on each topic)
   long failed_writes = 0;   ///< messages Cyclone refused (a subscriber far behind; writes never block)
@@ -62,8 +66,10 @@ bool ros2_available() noexcept;
 /// The topic names under the namespace, in publishing order; robot_pose last.
 inline constexpr const char* kRos2PublishedTopics[] = {"target_pose",           "hand_pose", "grip_force", "gesture",
                                                        "gesture_probabilities", "valid"};
+/// The topic the robot's measured pose is read from (geometry_msgs/PoseStamped).
 inline constexpr const char* kRos2RobotPoseTopic = "robot_pose";
 
+/// Publishes each DecoderOutput on ROS 2 topics (Cyclone DDS) and reads the robot's pose.
 class Ros2Publisher {
  public:
   /// Creates the DDS domain participant, the writers and the robot_pose
@@ -73,7 +79,9 @@ class Ros2Publisher {
   /// Cyclone DDS.
   explicit Ros2Publisher(const Ros2Options& options = {});
   ~Ros2Publisher();
+  /// Moves the DDS entities; the moved-from publisher may only be destroyed or assigned.
   Ros2Publisher(Ros2Publisher&&) noexcept;
+  /// Moves the DDS entities; the moved-from publisher may only be destroyed or assigned.
   Ros2Publisher& operator=(Ros2Publisher&&) noexcept;
 
   /// One message on each topic for this output: the target (robot_position,
@@ -91,8 +99,11 @@ class Ros2Publisher {
   /// hash), robot poses refused, messages refused. Empty most of the time.
   std::vector<std::string> take_warnings();
 
+  /// Since construction.
   const Ros2Counters& counters() const noexcept;
+  /// The DDS domain in use.
   int domain() const noexcept;
+  /// The topics' namespace, as given in the options.
   const std::string& ros_namespace() const noexcept;
 
  private:

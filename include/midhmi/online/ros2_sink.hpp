@@ -9,8 +9,10 @@
 
 namespace midhmi::online {
 
+/// A Ros2Publisher as a Session's sink; attach() also feeds the robot pose to the Decoder each step.
 class Ros2Sink final : public CommandSink {
  public:
+  /// `publisher` must outlive the sink.
   explicit Ros2Sink(Ros2Publisher& publisher) : publisher_(publisher) {}
 
   void send(const DecoderOutput& out, std::span<const std::string> classes, const CommandContext&) override {

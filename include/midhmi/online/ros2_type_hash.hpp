@@ -15,16 +15,25 @@ namespace midhmi::online {
 
 /// The field type ids of ROS 2's type_description_interfaces/msg/FieldType.
 namespace ros2_field_type {
+/// A nested message type.
 inline constexpr int nested = 1;
+/// Primitive types.
+///@{
 inline constexpr int int8 = 2, uint8 = 3, int16 = 4, uint16 = 5, int32 = 6, uint32 = 7, int64 = 8, uint64 = 9;
 inline constexpr int float32 = 10, float64 = 11, long_double = 12, character = 13, wide_character = 14;
 inline constexpr int boolean = 15, byte = 16, string = 17, wstring = 18, bounded_string = 21, bounded_wstring = 22;
+///@}
 /// Added to a value type's id for a fixed array, a bounded or an unbounded sequence of it.
+///@{
 inline constexpr int array = 48, bounded_sequence = 96, unbounded_sequence = 144;
+///@}
 }  // namespace ros2_field_type
 
+/// One field of a message type, as type_description_interfaces/msg/Field describes it.
 struct Ros2Field {
+  /// The field's name.
   std::string name;
+  /// A ros2_field_type id, plus the array or sequence offset.
   int type_id = 0;
   std::uint64_t capacity = 0;         ///< the size of a fixed array, the bound of a bounded sequence, else 0
   std::uint64_t string_capacity = 0;  ///< the bound of a bounded string, else 0
@@ -33,7 +42,9 @@ struct Ros2Field {
 
 /// One message type: its ROS name ("pkg/msg/Name") and fields in declaration order.
 struct Ros2TypeDescription {
+  /// "pkg/msg/Name".
   std::string type_name;
+  /// In declaration order.
   std::vector<Ros2Field> fields;
 };
 

@@ -38,6 +38,7 @@
 
 namespace midhmi::online {
 
+/// How a Session merges streams, keeps time and sizes its latency figures.
 struct SessionOptions {
   /// How long a sample may wait for a silent stream that could still send
   /// an older one (0: arrival order, the lowest latency, no longer
@@ -58,12 +59,16 @@ struct RunLimits {
   const std::atomic<bool>* stop = nullptr;  ///< set from elsewhere (a signal handler)
 };
 
+/// Why run() returned.
 enum class RunEnd { streams_ended, duration, max_windows, idle, stopped };
 
 /// One stream's figures.
 struct StreamStatus {
+  /// Which Decoder push its samples go to.
   StreamRole role = StreamRole::emg;
+  /// URL or recording source.
   std::string name;
+  /// A live link (not a recording).
   bool live = false;
   ReaderCounters counters;     ///< live streams only
   long samples_in_period = 0;  ///< samples that arrived since the previous status
@@ -71,17 +76,35 @@ struct StreamStatus {
 
 /// The session's figures; "period" ones cover the time since the previous status().
 struct SessionStatus {
+  /// Host seconds now, and the length of the period this status covers.
+  ///@{
   double now = 0, period_s = 0;
+  ///@}
+  /// One per input, in the order they were added.
   std::vector<StreamStatus> streams;
+  /// Window outputs and commands sent since start, and windows in this period.
+  ///@{
   long windows = 0, commands = 0, windows_in_period = 0;
+  ///@}
+  /// Windows not valid in this period.
   long invalid_windows_in_period = 0;
+  /// The Decoder's counts.
   DecoderStats decoder;
-  double latency_p50_s = NAN, latency_p99_s = NAN;                ///< over the last latency_history windows
-  double period_latency_p50_s = NAN, period_latency_p99_s = NAN;  ///< over the period
+  /// Latency quantiles (a window's last sample arriving to its command
+  /// sent), s, over the last latency_history windows.
+  ///@{
+  double latency_p50_s = NAN, latency_p99_s = NAN;
+  ///@}
+  /// The same over this period.
+  ///@{
+  double period_latency_p50_s = NAN, period_latency_p99_s = NAN;
+  ///@}
 };
 
+/// Runs a Decoder on live streams or recordings: one session-time merge, holds, sinks and status.
 class Session {
  public:
+  /// `decoder` must outlive the session.
   explicit Session(Decoder& decoder, SessionOptions options = {});
   ~Session();
   Session(const Session&) = delete;
@@ -123,9 +146,13 @@ class Session {
 
   /// Every stream has ended and nothing is queued.
   bool ended() const noexcept;
+  /// Host seconds, the session's clock.
   double now() const { return options_.clock(); }
+  /// Window outputs sent.
   long windows() const noexcept { return windows_; }
+  /// Commands sent (windows and holds).
   long commands() const noexcept { return commands_; }
+  /// The Decoder it drives.
   Decoder& decoder() noexcept { return decoder_; }
   /// Problems the readers (and step hooks) reported since the last call, one line each.
   std::vector<std::string> take_messages();

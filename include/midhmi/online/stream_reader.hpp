@@ -41,18 +41,25 @@ HostClock steady_host_clock();
 /// What the reader threads share with the session's thread. Everything in a
 /// StreamReader marked "under the inbox lock" is guarded by `mutex`.
 struct Inbox {
+  /// Waits and timestamps with `c` (host seconds).
   explicit Inbox(HostClock c = steady_host_clock()) : clock(std::move(c)) {}
+  /// Guards `changed`, `messages` and the readers' hand-overs.
   std::mutex mutex;
   std::condition_variable news;   ///< the session waits on it for samples or a state change
   std::condition_variable room;   ///< readers wait on it for room in a full queue
   bool changed = false;           ///< news since the session looked
   std::vector<std::string> messages;  ///< problems worth one line each
+  /// Host seconds, for arrival times.
   HostClock clock;
+  /// Host seconds now.
   double now() const { return clock(); }
 };
 
+/// What a StreamReader needs to parse its link: channel count, rates, limits, key.
 struct ReaderConfig {
+  /// sEMG channels of each armband frame.
   int emg_channels = 8;
+  /// Hz, for concealing lost frames and spotting gaps.
   double emg_rate_hz = 2000;
   double max_gap_s = 0.05;     ///< lost sEMG up to this long is concealed; longer is a gap for the Decoder
   bool device_clock = false;   ///< true: the devices' own timestamps; false: mapped onto the host clock
@@ -62,11 +69,21 @@ struct ReaderConfig {
   std::optional<LinkKey> key;           ///< the link's key: then only frames that verify reach the parsers
 };
 
+/// What a stream reader saw on its link, since it started.
 struct ReaderCounters {
+  /// Bytes received, frames parsed and failed, bytes skipped while resynchronising.
+  ///@{
   long bytes = 0, frames_ok = 0, frames_bad = 0, bytes_skipped = 0;
+  ///@}
+  /// Frames lost, duplicated, too late, or put back in order.
+  ///@{
   long lost = 0, duplicates = 0, late = 0, reordered = 0;
+  ///@}
   long unusable = 0;   ///< good frames that do not fit: wrong kind or channel count, fields missing, no layout
+  /// Samples emitted, of them concealed, and reconnections of the link.
+  ///@{
   long samples = 0, concealed = 0, reconnects = 0;
+  ///@}
   long overflow = 0;   ///< samples dropped because the session fell behind (datagram links only)
   drivers::auth::VerifierCounters auth;  ///< of the link's key (all zero without one)
   transport::LinkCounters link;          ///< what the endpoint refused or closed
@@ -77,12 +94,16 @@ struct ReaderCounters {
 /// sEMG: flag 1 for a concealed sample; values = the channels.
 /// IMU:  flag 1 when the quaternion is there; values = acc xyz, gyro xyz, quat wxyz.
 inline constexpr std::size_t kRowHeader = 3;
+/// IMU row width: header, acc, gyro, quaternion.
 inline constexpr std::size_t kImuRowWidth = kRowHeader + 10;
+/// One sample in the layout above.
 using SampleRow = std::vector<double>;
+/// The queue between a reader's thread and the session.
 using SampleRing = RingBuffer<SampleRow>;
 /// The row width of a role's samples.
 std::size_t row_width(StreamRole role, int emg_channels) noexcept;
 
+/// Reads one link on its own thread and parses its bytes into timestamped sample rows.
 class StreamReader {
  public:
   /// Opens the source (midhmi::Error naming the URL when it cannot be).
@@ -91,16 +112,23 @@ class StreamReader {
   StreamReader(const StreamReader&) = delete;
   StreamReader& operator=(const StreamReader&) = delete;
 
+  /// Starts the thread (once).
   void start();
+  /// Stops and joins the thread (what it handed over stays in incoming()).
   void stop();
 
+  /// As constructed.
   StreamRole role() const noexcept { return role_; }
+  /// As constructed.
   const std::string& url() const noexcept { return url_; }
   // Under the inbox lock:
+  /// The rows the thread handed over; the session takes them under the inbox's mutex.
   SampleRing& incoming() noexcept { return incoming_; }
   bool ended() const noexcept { return ended_; }          ///< link closed (or file read) and not reopened
   bool has_data() const noexcept { return has_data_; }    ///< something arrived, ever
+  /// Host seconds of the last bytes received, -1 before any.
   double last_bytes_at() const noexcept { return last_bytes_at_; }
+  /// Counters as of the last hand-over.
   const ReaderCounters& counters() const noexcept { return counters_; }
 
  private:

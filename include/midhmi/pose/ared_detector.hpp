@@ -6,13 +6,16 @@
 
 namespace midhmi {
 
+/// At rest while the RMS angular rate over the newest window stays below a threshold.
 class AredDetector final : public StationarityDetector {
  public:
+  /// The window and the threshold on the RMS rate.
   struct Params {
     double window_s = 0.025;     ///< seconds
     double max_rate_rms = 0.5;   ///< rad/s
   };
 
+  /// ConfigError when window_length() rejects `p.window_s` at `rate_hz` (the IMU's sampling rate, Hz).
   AredDetector(const Params& p, double rate_hz);
 
   std::size_t window_samples() const noexcept override { return window_; }

@@ -21,8 +21,10 @@
 
 namespace midhmi {
 
+/// Mahony complementary filter: world_q_body (z up, yaw 0 at start) from gyro and accelerometer.
 class AttitudeFilter {
  public:
+  /// Gains, gates and limits; units on each field.
   struct Params {
     double kp = 0.5;              ///< rad/s: proportional gain on the tilt error
     double ki = 0.05;             ///< rad/s^2: integral gain (bias estimation)
@@ -31,22 +33,27 @@ class AttitudeFilter {
     bool seed_bias_at_rest = true;  ///< take the mean rate of the rest period as the initial bias
     double max_bias = 0.2;        ///< rad/s: clamp of each bias component
     double max_dt = 0.1;          ///< s: longer gaps are not integrated
-    double gravity = kStandardGravity;
+    double gravity = kStandardGravity;  ///< m/s^2, the magnitude the gate compares |f| with
   };
 
   AttitudeFilter() : AttitudeFilter(Params{}) {}
+  /// Parameters as given (not checked: the gains are the user's tuning).
   explicit AttitudeFilter(const Params& p) : p_(p) {}
 
+  /// Back to the start-up state: not levelled, zero bias, identity attitude.
   void reset() noexcept;
 
   /// One sample: `dt` seconds since the previous one (ignored for the first),
   /// body angular rate (rad/s) and specific force (m/s^2, gravity included).
   const Quatd& update(double dt, const Eigen::Vector3d& gyro, const Eigen::Vector3d& specific_force) noexcept;
 
+  /// The current attitude, body to world.
   const Quatd& world_q_body() const noexcept { return q_; }
+  /// The current gyro-bias estimate, rad/s, body frame.
   const Eigen::Vector3d& gyro_bias() const noexcept { return bias_; }
+  /// true once the start-up rest period (`level_time_s`) is over.
   bool levelled() const noexcept { return levelled_; }
-  const Params& params() const noexcept { return p_; }
+  const Params& params() const noexcept { return p_; }  ///< as constructed
 
   /// The attitude with yaw `yaw` (radians, about world z) whose "up" matches
   /// a measured specific force at rest: R(q) f / |f| = e_z.

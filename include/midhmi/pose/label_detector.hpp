@@ -6,6 +6,7 @@
 
 namespace midhmi {
 
+/// Stationary when the newest sample's external label is 1; unlabelled samples count as moving.
 class LabelDetector final : public StationarityDetector {
  public:
   std::size_t window_samples() const noexcept override { return 1; }

@@ -6,13 +6,16 @@
 
 namespace midhmi {
 
+/// At rest while the specific force's variance over the newest window stays below a threshold.
 class MavDetector final : public StationarityDetector {
  public:
+  /// The window and the threshold, as a standard deviation.
   struct Params {
     double window_s = 0.025;   ///< seconds
     double max_acc_std = 0.3;  ///< m/s^2
   };
 
+  /// ConfigError when window_length() rejects `p.window_s` at `rate_hz` (the IMU's sampling rate, Hz).
   MavDetector(const Params& p, double rate_hz);
 
   std::size_t window_samples() const noexcept override { return window_; }

@@ -14,21 +14,23 @@
 
 namespace midhmi {
 
+/// Which stationarity detector, with the parameters of each kind (only the chosen one's are read).
 struct DetectorConfig {
-  DetectorKind kind = DetectorKind::shoe;
-  ShoeDetector::Params shoe;
-  AredDetector::Params ared;
-  MavDetector::Params mav;
+  DetectorKind kind = DetectorKind::shoe;  ///< which detector make_detector() builds
+  ShoeDetector::Params shoe;  ///< for DetectorKind::shoe
+  AredDetector::Params ared;  ///< for DetectorKind::ared
+  MavDetector::Params mav;  ///< for DetectorKind::mav
   /// For DetectorKind::mlp: the detector made elsewhere (the stationarity
   /// MLP of a model file, which the caller loads), so that this module
   /// needs no model code. Called once per estimator.
   std::function<std::unique_ptr<StationarityDetector>()> make;
 };
 
+/// Which position estimator, with the parameters of each kind (only the chosen one's are read).
 struct EstimatorConfig {
-  EstimatorKind kind = EstimatorKind::soft_zupt;
-  SoftZupt::Params soft_zupt;
-  ZuptEkf::Params ekf;
+  EstimatorKind kind = EstimatorKind::soft_zupt;  ///< which estimator make_position_estimator() builds
+  SoftZupt::Params soft_zupt;  ///< for EstimatorKind::soft_zupt (EstimatorKind::naive has fixed ones)
+  ZuptEkf::Params ekf;  ///< for EstimatorKind::ekf
 };
 
 /// The detector `c.kind` names, for samples at `rate_hz`. ConfigError for
@@ -41,9 +43,9 @@ std::unique_ptr<PositionEstimator> make_position_estimator(const EstimatorConfig
 
 /// Everything that defines a hand pose pipeline.
 struct PoseConfig {
-  HandPoseOptions options;
-  DetectorConfig detector;
-  EstimatorConfig estimator;
+  HandPoseOptions options;  ///< attitude source, gravity mode, calibration offset
+  DetectorConfig detector;  ///< the stationarity detector and its parameters
+  EstimatorConfig estimator;  ///< the position estimator and its parameters
 };
 
 /// The whole pipeline of `c` for hand IMU samples at `rate_hz`.

@@ -11,8 +11,10 @@
 
 namespace midhmi {
 
+/// SHOE (Skog et al. 2010): the likelihood-ratio test that the IMU is at rest, over the newest window.
 class ShoeDetector final : public StationarityDetector {
  public:
+  /// Noise levels that weight the test, the threshold on T, and the window.
   struct Params {
     // Defaults suit a hand-worn IMU (LPMS-B2 class, 400 Hz): at rest T is a
     // few units, in a reach hundreds to thousands. Foot-mounted IMUs move far
@@ -24,6 +26,7 @@ class ShoeDetector final : public StationarityDetector {
     double gravity = kStandardGravity;  ///< m/s^2
   };
 
+  /// ConfigError when window_length() rejects `p.window_s` at `rate_hz` (the IMU's sampling rate, Hz).
   ShoeDetector(const Params& p, double rate_hz);
 
   std::size_t window_samples() const noexcept override { return window_; }
@@ -33,7 +36,7 @@ class ShoeDetector final : public StationarityDetector {
   double statistic(const ImuHistory& recent) const noexcept;
 
   bool is_stationary(const ImuHistory& recent) noexcept override;
-  const Params& params() const noexcept { return p_; }
+  const Params& params() const noexcept { return p_; }  ///< as constructed
 
  private:
   Params p_;

@@ -22,17 +22,20 @@
 
 namespace midhmi {
 
+/// Soft-ZUPT position integration (the paper's Algorithm 1): velocity damped by a stationarity-driven alpha.
 class SoftZupt final : public PositionEstimator {
  public:
+  /// The recursion's constants (defaults are the paper's).
   struct Params {
-    double delta = 0.05;
-    double gamma = 0.1;
-    double beta = 0.6;
-    double alpha0 = 0.4;
-    double max_gap_s = 0.1;
+    double delta = 0.05;  ///< per stationary sample, how much alpha rises
+    double gamma = 0.1;  ///< per moving sample, how much alpha falls
+    double beta = 0.6;  ///< damping of the velocity at alpha = 1 (0: naive integration)
+    double alpha0 = 0.4;  ///< alpha at start and after a gap
+    double max_gap_s = 0.1;  ///< s: longer steps are not integrated (see gaps())
   };
 
   SoftZupt() : SoftZupt(Params{}) {}
+  /// Parameters as given (the paper's ranges: 0 <= delta, gamma, beta, alpha0 <= 1).
   explicit SoftZupt(const Params& p);
 
   /// Naive integration: the same recursion with beta = 0.
@@ -48,7 +51,7 @@ class SoftZupt final : public PositionEstimator {
   const InertialState& state() const noexcept override { return s_; }
   long gaps() const noexcept override { return gaps_; }
   std::string_view name() const noexcept override { return p_.beta == 0.0 ? "naive" : "soft-zupt"; }
-  const Params& params() const noexcept { return p_; }
+  const Params& params() const noexcept { return p_; }  ///< as constructed
 
  private:
   Params p_;

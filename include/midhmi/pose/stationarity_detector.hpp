@@ -10,6 +10,7 @@
 
 namespace midhmi {
 
+/// A zero-velocity detector: decides per hand IMU sample from the newest few whether the hand is at rest.
 class StationarityDetector {
  public:
   virtual ~StationarityDetector() = default;
@@ -23,7 +24,9 @@ class StationarityDetector {
   /// true = stationary (zero velocity).
   virtual bool is_stationary(const ImuHistory& recent) noexcept = 0;
 
+  /// Forgets any state kept between samples (the stateless tests keep none).
   virtual void reset() noexcept {}
+  /// The name the CLI and the configuration files use ("shoe", "ared", "mav", "labels", "mlp").
   virtual std::string_view name() const noexcept = 0;
 };
 

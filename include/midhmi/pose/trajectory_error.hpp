@@ -16,13 +16,14 @@
 
 namespace midhmi {
 
+/// The PyShoe authors' error figures of one trajectory (pyshoe_trajectory_error()).
 struct TrajectoryError {
   double armse_2d = 0.0;        ///< m, the authors' headline figure
   double armse_3d = 0.0;        ///< m
   double mean_horizontal = 0.0; ///< m, mean Euclidean x-y error (= sqrt(2) x armse_2d for isotropic errors)
   double path_length_2d = 0.0;  ///< m, horizontal distance travelled by the ground truth
   double heading_rad = 0.0;     ///< the rotation applied to the estimate
-  std::size_t align_index = 0;
+  std::size_t align_index = 0;  ///< the sample whose direction set heading_rad
   /// armse_2d as a fraction of the distance travelled.
   double fraction_of_distance() const noexcept { return path_length_2d > 0 ? armse_2d / path_length_2d : 0.0; }
 };

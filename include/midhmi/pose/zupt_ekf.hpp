@@ -35,12 +35,20 @@
 
 namespace midhmi {
 
+/// ZUPT-aided error-state Kalman filter (15 states: position, velocity, attitude, both biases).
 class ZuptEkf final : public PositionEstimator {
  public:
-  static constexpr int kP = 0, kV = 3, kTheta = 6, kBa = 9, kBg = 12, kN = 15;
-  using Matrix15 = Eigen::Matrix<double, kN, kN>;
-  using Vector15 = Eigen::Matrix<double, kN, 1>;
+  // Offsets of the error state's 3-blocks, and its size.
+  static constexpr int kP = 0;      ///< position error, m
+  static constexpr int kV = 3;      ///< velocity error, m/s
+  static constexpr int kTheta = 6;  ///< attitude error, rad, nav frame
+  static constexpr int kBa = 9;     ///< accelerometer bias error, m/s^2
+  static constexpr int kBg = 12;    ///< gyroscope bias error, rad/s
+  static constexpr int kN = 15;     ///< error-state dimension
+  using Matrix15 = Eigen::Matrix<double, kN, kN>;  ///< error-state covariance
+  using Vector15 = Eigen::Matrix<double, kN, 1>;   ///< error-state vector
 
+  /// Noise densities, pseudo-measurements, initial uncertainties and limits; units on each field.
   struct Params {
     // Noise densities (continuous time). A white sensor noise of per-sample
     // std s at sample interval dt has density s * sqrt(dt).
@@ -76,10 +84,11 @@ class ZuptEkf final : public PositionEstimator {
     bool seed_gyro_bias_at_rest = false;
     double init_time_s = 0.5;               ///< longest levelling interval, s
     double max_gap_s = 0.1;                 ///< longer steps are not integrated (see gaps())
-    double gravity = kStandardGravity;
+    double gravity = kStandardGravity;      ///< m/s^2
   };
 
   ZuptEkf() : ZuptEkf(Params{}) {}
+  /// Parameters as given; the filter levels itself from the first stationary interval.
   explicit ZuptEkf(const Params& p);
 
   void reset() noexcept override;
@@ -99,11 +108,13 @@ class ZuptEkf final : public PositionEstimator {
   /// The zero-angular-rate pseudo-measurement gyro - b_g = 0.
   void zero_rate_update(const Eigen::Vector3d& gyro) noexcept;
 
+  /// Of the error state [dp, dv, dtheta, db_a, db_g] (offsets kP .. kBg).
   const Matrix15& covariance() const noexcept { return P_; }
-  const Eigen::Vector3d& acc_bias() const noexcept { return b_a_; }
-  const Eigen::Vector3d& gyro_bias() const noexcept { return b_g_; }
+  const Eigen::Vector3d& acc_bias() const noexcept { return b_a_; }   ///< m/s^2, body frame
+  const Eigen::Vector3d& gyro_bias() const noexcept { return b_g_; }  ///< rad/s, body frame
+  /// false until the start-up levelling is done (or initialise() is called).
   bool initialised() const noexcept { return initialised_; }
-  const Params& params() const noexcept { return p_; }
+  const Params& params() const noexcept { return p_; }  ///< as constructed
 
   /// Sets the nominal state and a diagonal covariance from the initial
   /// standard deviations (tests and users with a known start).

@@ -18,8 +18,10 @@
 
 namespace midhmi::signal {
 
+/// How a recording is aligned onto the sEMG clock (as a model file says).
 struct AlignOptions {
   Preprocessing preprocessing;          ///< empty: raw sEMG
+  /// How the wrist quaternion is formed.
   WristForm wrist = WristForm::relative;
   Quatd q_offset;                       ///< world_q_imuworld (matters for the paper's form only)
   double max_gap_s = 0.05;              ///< longer gaps in any stream invalidate the samples they cover
@@ -28,19 +30,29 @@ struct AlignOptions {
   bool need_force = false;              ///< true: the recording must have a force stream
 };
 
+/// A recording on the sEMG clock, one row per sEMG sample: what the networks are trained and evaluated on.
 struct AlignedSession {
+  /// The recording's subject and session names.
+  ///@{
   std::string subject, session;
+  ///@}
+  /// Hz, the sEMG's.
   double rate_hz = 0;
+  /// Seconds, one per sEMG sample.
   std::vector<double> t;
   io::Rows<float> emg;                  ///< N x C, after preprocessing, microvolts (or the device's units)
   io::Rows<float> wrist;                ///< N x 4, canonical hand-in-forearm quaternion (identity without IMUs)
   std::vector<float> force;             ///< N, newtons (empty without a force stream)
   std::vector<int> gesture;             ///< N, label index, -1 where unlabelled
   std::vector<std::uint8_t> valid;      ///< N, 0 where a needed stream is missing or in a gap
+  /// What gesture indexes.
   std::vector<std::string> gesture_names;
   std::vector<Gap> gaps;                ///< reported, never filled
+  /// sEMG samples.
   std::size_t size() const noexcept { return t.size(); }
+  /// sEMG channels.
   int channels() const noexcept { return int(emg.cols()); }
+  /// The recording had a force stream.
   bool has_force() const noexcept { return !force.empty(); }
 };
 

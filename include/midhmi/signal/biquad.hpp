@@ -13,8 +13,12 @@
 
 namespace midhmi::signal {
 
+/// One second-order section, a0 = 1 (the difference equation at the top of this file).
 struct Biquad {
+  /// The section's coefficients.
+  ///@{
   double b0 = 1, b1 = 0, b2 = 0, a1 = 0, a2 = 0;
+  ///@}
 
   /// The frequency response at f_hz for sampling rate fs_hz.
   std::complex<double> response(double f_hz, double fs_hz) const noexcept {
@@ -25,12 +29,15 @@ struct Biquad {
 
 /// A cascade of biquads.
 struct Sos {
+  /// Applied in order.
   std::vector<Biquad> sections;
+  /// The cascade's frequency response at f_hz for sampling rate fs_hz.
   std::complex<double> response(double f_hz, double fs_hz) const noexcept {
     std::complex<double> h = 1.0;
     for (const auto& s : sections) h *= s.response(f_hz, fs_hz);
     return h;
   }
+  /// |response|, linear.
   double gain(double f_hz, double fs_hz) const noexcept { return std::abs(response(f_hz, fs_hz)); }
 };
 
@@ -39,12 +46,16 @@ template <class T = double>
 class SosFilter {
  public:
   SosFilter() = default;
+  /// Zero state for `channels` channels.
   SosFilter(Sos sos, int channels)
       : sos_(std::move(sos)), s1_(Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>::Zero(channels, sos_.sections.size())),
         s2_(s1_) {}
 
+  /// Channels filtered per call.
   int channels() const noexcept { return int(s1_.rows()); }
+  /// The cascade, as constructed.
   const Sos& sos() const noexcept { return sos_; }
+  /// Zeroes the state: a new stream.
   void reset() noexcept {
     s1_.setZero();
     s2_.setZero();

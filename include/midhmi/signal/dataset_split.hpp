@@ -6,8 +6,12 @@
 
 namespace midhmi::signal {
 
+/// The sessions of each set, as indices.
 struct SessionSplit {
-  std::vector<std::size_t> train, validation, test;  ///< indices into the given sessions
+  /// Indices into the given sessions.
+  ///@{
+  std::vector<std::size_t> train, validation, test;
+  ///@}
 };
 
 /// Sessions in the given order: the first 3/5 train, the next 1/5

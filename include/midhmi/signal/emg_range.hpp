@@ -8,8 +8,12 @@ namespace midhmi::signal {
 
 struct AlignedSession;
 
+/// The per-channel range of preprocessed sEMG: the networks' normalisation buffers.
 struct EmgRange {
+  /// Per channel, in the sEMG's units.
+  ///@{
   Eigen::VectorXd min, max;
+  ///@}
 };
 
 /// Over the valid samples of the given (training) sessions. A channel that

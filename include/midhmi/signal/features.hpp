@@ -52,6 +52,7 @@ std::vector<Feature> feature_group(std::string_view name);
 
 /// The thresholds of ZC and SSC, always given explicitly (see above).
 struct FeatureThresholds {
+  /// Both thresholds in the signal's units (there is no default: it depends on the amplifier).
   FeatureThresholds(double zc_threshold, double ssc_threshold) : zc(zc_threshold), ssc(ssc_threshold) {}
   double zc;   ///< signal units (uV for midhmi sEMG)
   double ssc;  ///< squared signal units (uV^2 for midhmi sEMG)
@@ -188,7 +189,9 @@ class FeatureExtractor {
   FeatureExtractor(std::string_view group, FeatureThresholds thresholds)
       : FeatureExtractor(feature_group(group), thresholds) {}
 
+  /// In feature-vector order.
   const std::vector<Feature>& features() const noexcept { return features_; }
+  /// As constructed.
   const FeatureThresholds& thresholds() const noexcept { return thresholds_; }
 
   /// Length of the feature vector for windows of `channels` channels.

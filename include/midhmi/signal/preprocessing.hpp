@@ -18,17 +18,27 @@
 
 namespace midhmi::signal {
 
+/// One causal filter of the preprocessing chain, as a model file writes it.
 struct FilterSpec {
   std::string type;        ///< bandpass | highpass | lowpass | notch
+  /// Butterworth order (bandpass, highpass, lowpass).
   int order = 4;
-  double low_hz = 20.0, high_hz = 450.0;  ///< bandpass edges
+  /// Bandpass edges, Hz.
+  ///@{
+  double low_hz = 20.0, high_hz = 450.0;
+  ///@}
   double cutoff_hz = 20.0;                ///< highpass / lowpass
-  double freq_hz = 50.0, q = 30.0;        ///< notch
+  /// Notch centre frequency (Hz) and quality factor.
+  ///@{
+  double freq_hz = 50.0, q = 30.0;
+  ///@}
 };
 
+/// The sEMG preprocessing of a model file: causal filters in order, designed for one sampling rate.
 class Preprocessing {
  public:
   Preprocessing() = default;
+  /// Designs every filter for `rate_hz`; ConfigError naming the filter and what is wrong.
   Preprocessing(double rate_hz, std::vector<FilterSpec> filters);
 
   /// The paper's chain at `rate_hz`: 4th-order Butterworth band-pass
@@ -37,10 +47,14 @@ class Preprocessing {
 
   /// ConfigError naming the filter and the field.
   static Preprocessing from_json(const nlohmann::json& j);
+  /// The `preprocessing` JSON of a model file.
   nlohmann::json to_json() const;
 
+  /// No filter: raw sEMG.
   bool empty() const noexcept { return filters_.empty(); }
+  /// Hz the filters are designed for.
   double rate_hz() const noexcept { return rate_hz_; }
+  /// In order.
   const std::vector<FilterSpec>& filters() const noexcept { return filters_; }
   /// The whole chain as one cascade.
   const Sos& sos() const noexcept { return sos_; }

@@ -11,6 +11,7 @@
 
 namespace midhmi::signal {
 
+/// The newest orientations of one IMU, for slerp at sEMG sample times as they arrive (fixed capacity).
 class QuaternionHistory {
  public:
   /// How a time is covered by the history.
@@ -21,6 +22,7 @@ class QuaternionHistory {
     lost,     ///< before the oldest sample still held
   };
 
+  /// Orientations kept.
   explicit QuaternionHistory(std::size_t capacity = 512) : ring_(capacity) {}
 
   /// false (and nothing kept) for a time not after the newest one.
@@ -29,8 +31,11 @@ class QuaternionHistory {
     ring_.push_back(Timed{t, q});
     return true;
   }
+  /// Forgets every orientation.
   void clear() noexcept { ring_.clear(); }
+  /// Nothing held.
   bool empty() const noexcept { return ring_.empty(); }
+  /// Seconds; the history must not be empty.
   double newest_t() const noexcept { return ring_.back().t; }
 
   /// The orientation at t, as resample_slerp computes it offline.

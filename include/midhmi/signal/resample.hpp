@@ -11,9 +11,14 @@
 
 namespace midhmi::signal {
 
+/// A gap in a stream: two consecutive samples further apart than the limit.
 struct Gap {
+  /// The stream's name.
   std::string stream;
-  double t_from = 0, t_to = 0;  ///< the two source samples around the gap
+  /// Times of the two source samples around the gap, s.
+  ///@{
+  double t_from = 0, t_to = 0;
+  ///@}
 };
 
 /// The rule for one target time t between two source samples at
@@ -32,6 +37,7 @@ inline std::optional<double> interpolation_fraction(double t, double t0, double 
 /// The gaps of a stream: consecutive samples further apart than max_gap_s.
 std::vector<Gap> find_gaps(const std::string& stream, const std::vector<double>& t, double max_gap_s);
 
+/// A stream resampled at target times, with where it could not be.
 struct Resampled {
   io::Rows<double> values;           ///< targets x columns
   std::vector<std::uint8_t> valid;   ///< 1 where the value was interpolated

@@ -29,10 +29,13 @@
 
 namespace midhmi::signal {
 
+/// What the aligner needs: channels, rate, preprocessing, wrist form, limits and history sizes.
 struct SessionAlignerConfig {
+  /// sEMG channels.
   int channels = 0;
   double rate_hz = 0;                   ///< of the sEMG (the preprocessing must be designed for it)
   Preprocessing preprocessing;          ///< empty: raw sEMG
+  /// How the wrist quaternion is formed.
   WristForm wrist = WristForm::relative;
   Quatd q_offset;                       ///< world_q_imuworld, applied to both IMUs before the wrist is formed
   double max_gap_s = 0.05;              ///< longer gaps in any stream invalidate the samples they cover
@@ -49,12 +52,14 @@ struct SessionAlignerConfig {
 
 /// One sEMG sample on the sEMG clock, after alignment.
 struct AlignedSample {
+  /// Seconds, session clock.
   double t = 0;
   Eigen::VectorXf emg;                                  ///< after preprocessing
   Eigen::Vector4f wrist = Eigen::Vector4f(1, 0, 0, 0);  ///< canonical hand-in-forearm quaternion w, x, y, z
   bool valid = true;  ///< false after an sEMG gap, or where the IMUs do not cover it
 };
 
+/// The streaming alignment of a session onto the sEMG clock (the only one: live and offline).
 class SessionAligner {
  public:
   /// ConfigError for a preprocessing designed for another rate, or no channels.
@@ -69,6 +74,7 @@ class SessionAligner {
   /// An IMU orientation in the IMUs' common world; false (and ignored) for a
   /// time not after the stream's newest.
   bool push_hand(double t, const Quatd& imuworld_q_hand) noexcept { return hand_.push(t, imuworld_q_hand); }
+  /// As push_hand, for the forearm IMU.
   bool push_forearm(double t, const Quatd& imuworld_q_forearm) noexcept { return forearm_.push(t, imuworld_q_forearm); }
 
   /// Finalises, in order, every waiting sEMG sample that the IMUs now
@@ -82,12 +88,15 @@ class SessionAligner {
   /// the histories); indices start again at 0.
   void reset() noexcept;
 
+  /// sEMG samples pushed since construction or reset.
   long pushed() const noexcept { return samples_.next_index(); }
+  /// sEMG samples finalised so far.
   long finalised() const noexcept { return finalised_; }
   /// A finalised sample still held (the newest `history` of them are).
   const AlignedSample& sample(long index) const noexcept { return samples_.at_index(index); }
   /// sEMG gaps longer than max_gap_s seen so far.
   long emg_gaps() const noexcept { return emg_gaps_; }
+  /// As constructed.
   const SessionAlignerConfig& config() const noexcept { return config_; }
 
  private:

@@ -15,13 +15,20 @@ namespace midhmi::signal {
 
 struct AlignedSession;
 
+/// Window length and step in seconds (the paper's 75 ms and 37.5 ms).
 struct WindowTiming {
+  /// Seconds.
   double length_s = 0.075;
+  /// Seconds.
   double step_s = 0.0375;
 };
 
+/// Window length and step in samples.
 struct WindowSamples {
+  /// Length and step, samples.
+  ///@{
   int length = 150, step = 75;
+  ///@}
 };
 
 /// Samples per window and per step at rate_hz, rounded to the nearest
@@ -34,6 +41,7 @@ inline WindowSamples window_samples(const WindowTiming& w, double rate_hz) {
   return {int(length), int(step)};
 }
 
+/// One window of an aligned session, with its labels.
 struct Window {
   std::size_t first = 0;   ///< index of the window's first sample
   double t_end = 0;        ///< time of its last sample (when a live decoder has it)
@@ -43,9 +51,13 @@ struct Window {
   bool valid = true;       ///< no sample in a gap
 };
 
+/// Which windows to cut, and which to leave out.
 struct WindowOptions {
+  /// Length and step.
   WindowSamples samples;
+  /// Leave out windows whose label changes inside.
   bool exclude_straddling = false;
+  /// Leave out windows touching an invalid sample (a gap).
   bool exclude_invalid = true;
   bool exclude_unlabelled = true;  ///< windows whose centre has no label
 };

@@ -28,6 +28,7 @@ struct LinkCounters {
   long closed_by_request = 0;    ///< connections closed by close_connection()
 };
 
+/// Where bytes come from: a TCP client or listener, a UDP socket, a serial port or a file.
 class ByteSource {
  public:
   virtual ~ByteSource() = default;
@@ -36,19 +37,20 @@ class ByteSource {
   /// reconnected inside (counted in reconnects()); a file at its end
   /// returns 0 and sets finished().
   virtual std::size_t read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) = 0;
-  virtual bool finished() const noexcept { return false; }
-  virtual bool connected() const noexcept = 0;
-  virtual long reconnects() const noexcept { return 0; }
-  virtual const std::string& name() const noexcept = 0;
+  virtual bool finished() const noexcept { return false; }  ///< a file source has been read to its end
+  virtual bool connected() const noexcept = 0;  ///< a peer is connected now (always true for files and UDP)
+  virtual long reconnects() const noexcept { return 0; }  ///< times a dropped TCP link was reconnected
+  virtual const std::string& name() const noexcept = 0;  ///< the endpoint's URL
   /// True when every read() returns exactly one datagram (UDP).
   virtual bool datagrams() const noexcept { return false; }
   /// Ends the current connection (e.g. a client that sends nothing that
   /// verifies): a tcp-listen source serves the next waiting client, a tcp
   /// client reconnects later. No effect on other kinds.
   virtual void close_connection() {}
-  virtual LinkCounters link_counters() const noexcept { return {}; }
+  virtual LinkCounters link_counters() const noexcept { return {}; }  ///< what the endpoint refused or closed so far
 };
 
+/// Where bytes go: a TCP client or listener (one or more clients), a UDP socket, a serial port or a file.
 class ByteSink {
  public:
   virtual ~ByteSink() = default;
@@ -57,11 +59,11 @@ class ByteSink {
   /// a message that does not fit a slow client's queue is dropped for that
   /// client (never a part of one: each client gets whole messages).
   virtual void write(std::span<const std::uint8_t> bytes) = 0;
-  virtual long dropped_bytes() const noexcept { return 0; }
+  virtual long dropped_bytes() const noexcept { return 0; }  ///< bytes of dropped messages
   /// Messages dropped, counted per client that missed them.
   virtual long dropped_messages() const noexcept { return 0; }
-  virtual const std::string& name() const noexcept = 0;
-  virtual LinkCounters link_counters() const noexcept { return {}; }
+  virtual const std::string& name() const noexcept = 0;  ///< the endpoint's URL
+  virtual LinkCounters link_counters() const noexcept { return {}; }  ///< what the endpoint refused or closed so far
   /// Sends what still waits in the queues for slow clients, waiting up to
   /// `timeout` (at the end of a session, so that the last messages are
   /// not lost with the process); what is left then is dropped and counted.
@@ -72,6 +74,7 @@ class ByteSink {
   }
 };
 
+/// How a sink treats clients that read slowly.
 struct SinkOptions {
   /// Bytes held per TCP client that does not keep up; messages that do not
   /// fit are dropped. 0: write() waits until the client took the bytes (the
@@ -82,6 +85,7 @@ struct SinkOptions {
 /// midhmi::Error naming the endpoint when it cannot be opened (a TCP
 /// client keeps retrying instead, see ByteSource::read).
 std::unique_ptr<ByteSource> open_source(const Endpoint& e);
+/// midhmi::Error naming the endpoint when it cannot be opened (a TCP client keeps retrying instead).
 std::unique_ptr<ByteSink> open_sink(const Endpoint& e, const SinkOptions& options = {});
 
 }  // namespace midhmi::transport

@@ -27,15 +27,18 @@ namespace midhmi::transport {
 /// An IPv4 network: the addresses whose first `prefix_bits` bits equal `network`'s.
 struct AddressRange {
   std::uint32_t network = 0;  ///< host byte order
-  int prefix_bits = 32;
+  int prefix_bits = 32;  ///< leading bits that must match, 0 to 32
+  /// Whether `address` (IPv4, host byte order) lies in the range.
   bool contains(std::uint32_t address) const noexcept;
 };
 
+/// A parsed endpoint URL: kind, address, options (the top of this file lists them).
 struct Endpoint {
+  /// The URL's scheme.
   enum class Kind { tcp, tcp_listen, udp, serial, file };
-  Kind kind = Kind::tcp;
+  Kind kind = Kind::tcp;  ///< the URL's scheme
   std::string host;   ///< tcp, tcp-listen, udp, as written ("" = the loopback)
-  int port = 0;
+  int port = 0;  ///< tcp, tcp-listen, udp
   std::string path;   ///< serial, file
   int baud = 921600;  ///< serial
   std::vector<AddressRange> allow;   ///< tcp-listen, udp: accepted sources; empty: any

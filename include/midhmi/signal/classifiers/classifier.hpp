@@ -20,6 +20,7 @@
 
 namespace midhmi::signal {
 
+/// A classical classifier (the offline baselines): fit on feature vectors with labels 0..K-1, predict one at a time.
 class Classifier {
  public:
   virtual ~Classifier() = default;
@@ -33,8 +34,11 @@ class Classifier {
   /// LibEMG-style short name: "LDA", "KNN", "DT", "RF".
   virtual std::string_view name() const noexcept = 0;
 
+  /// fit() has succeeded.
   bool fitted() const noexcept { return n_classes_ > 0; }
+  /// K, as given to fit().
   int n_classes() const noexcept { return n_classes_; }
+  /// D, as seen by fit().
   Eigen::Index n_features() const noexcept { return n_features_; }
 
   /// predict for every row of X.

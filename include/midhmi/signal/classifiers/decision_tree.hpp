@@ -29,8 +29,10 @@
 
 namespace midhmi::signal {
 
+/// A CART classification tree (Gini impurity), deterministic given its seed.
 class DecisionTree final : public Classifier {
  public:
+  /// Growth limits and the feature subsets (the random forest's).
   struct Params {
     std::optional<int> max_depth = std::nullopt;     ///< the root is depth 0; nullopt: no limit
     int min_samples_leaf = 1;         ///< >= 1
@@ -38,13 +40,19 @@ class DecisionTree final : public Classifier {
     std::uint64_t seed = 0;           ///< draws the feature order when max_features < d
   };
 
+  /// One node of the fitted tree.
   struct Node {
     int feature = -1;        ///< -1 for a leaf
     double threshold = 0.0;  ///< x[feature] <= threshold goes to `left`
+    /// Children's indices into nodes() (-1 for a leaf).
+    ///@{
     int left = -1, right = -1;
+    ///@}
+    /// The root is 0.
     int depth = 0;
     int n_samples = 0;       ///< training samples (with repeats) that reach the node
     Eigen::VectorXd proba;   ///< their class frequencies
+    /// Feature < 0.
     bool is_leaf() const noexcept { return feature < 0; }
   };
 
@@ -61,11 +69,13 @@ class DecisionTree final : public Classifier {
   Eigen::VectorXd predict_proba(const Eigen::VectorXd& x) const override;
   std::string_view name() const noexcept override { return "DT"; }
 
+  /// As constructed.
   const Params& params() const noexcept { return p_; }
   /// Node 0 is the root; children come after their parent.
   const std::vector<Node>& nodes() const noexcept { return nodes_; }
   /// The deepest leaf's depth (0 for a single leaf).
   int depth() const noexcept;
+  /// Leaves of the fitted tree.
   int n_leaves() const noexcept;
 
  private:

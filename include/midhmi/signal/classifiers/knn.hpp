@@ -16,8 +16,10 @@
 
 namespace midhmi::signal {
 
+/// k-nearest neighbours (Euclidean), ties broken towards lower indices.
 class KnnClassifier final : public Classifier {
  public:
+  /// The vote size.
   struct Params {
     int k = 5;  ///< neighbours that vote; 1 <= k <= training samples
   };
@@ -35,6 +37,7 @@ class KnnClassifier final : public Classifier {
   /// The training row indices of the k nearest samples, nearest first.
   std::vector<int> neighbours(const Eigen::VectorXd& x) const;
 
+  /// As constructed.
   const Params& params() const noexcept { return p_; }
 
  private:

@@ -27,8 +27,10 @@
 
 namespace midhmi::signal {
 
+/// Linear discriminant analysis with a pooled, ridge-regularised covariance.
 class LdaClassifier final : public Classifier {
  public:
+  /// The regularisation of the pooled covariance.
   struct Params {
     double ridge = 1e-6;  ///< relative to trace(S) / d; >= 0
   };
@@ -47,6 +49,7 @@ class LdaClassifier final : public Classifier {
   /// delta_k(x) for every class.
   Eigen::VectorXd discriminants(const Eigen::VectorXd& x) const;
 
+  /// As constructed.
   const Params& params() const noexcept { return p_; }
   /// K x d, row k = w_k^T.
   const Eigen::MatrixXd& coefficients() const noexcept { return w_; }
@@ -54,6 +57,7 @@ class LdaClassifier final : public Classifier {
   const Eigen::VectorXd& intercepts() const noexcept { return b_; }
   /// K x d, row k = mu_k^T (zero for a class without samples).
   const Eigen::MatrixXd& means() const noexcept { return means_; }
+  /// pi_k, the class frequencies of the training set.
   const Eigen::VectorXd& priors() const noexcept { return priors_; }
   /// The regularised pooled covariance S_r (d x d).
   const Eigen::MatrixXd& covariance() const noexcept { return cov_; }

@@ -20,14 +20,17 @@
 
 namespace midhmi::signal {
 
+/// A random forest of CART trees on bootstrap samples, bit for bit reproducible from its seed.
 class RandomForest final : public Classifier {
  public:
+  /// The forest's size, the trees' limits, and the seed.
   struct Params {
     int n_trees = 100;                ///< >= 1
     std::optional<int> max_depth = std::nullopt;     ///< per tree; nullopt: grown until pure
     int min_samples_leaf = 1;         ///< per tree
     std::optional<int> max_features = std::nullopt;  ///< per split; nullopt: floor(sqrt(d)), at least 1
     bool bootstrap = true;            ///< false: every tree sees every row once
+    /// Draws the bootstrap samples and the feature subsets.
     std::uint64_t seed = 0;
   };
 
@@ -40,7 +43,9 @@ class RandomForest final : public Classifier {
   Eigen::VectorXd predict_proba(const Eigen::VectorXd& x) const override;
   std::string_view name() const noexcept override { return "RF"; }
 
+  /// As constructed.
   const Params& params() const noexcept { return p_; }
+  /// The fitted trees.
   const std::vector<DecisionTree>& trees() const noexcept { return trees_; }
 
  private:

@@ -10,6 +10,7 @@
 
 namespace midhmi::signal {
 
+/// A classifier behind a z-scoring of its features, fitted on the training set alone.
 class StandardisedClassifier final : public Classifier {
  public:
   /// ConfigError for a null classifier.
@@ -21,7 +22,9 @@ class StandardisedClassifier final : public Classifier {
   /// The inner classifier's name.
   std::string_view name() const noexcept override { return inner_->name(); }
 
+  /// The z-scoring fitted with the inner classifier.
   const Standardiser& standardiser() const noexcept { return standardiser_; }
+  /// The classifier it wraps.
   const Classifier& inner() const noexcept { return *inner_; }
 
  private:

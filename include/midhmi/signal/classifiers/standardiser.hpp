@@ -10,19 +10,23 @@
 
 namespace midhmi::signal {
 
+/// z-scoring of feature vectors with statistics of the training set (population std; constant features keep scale 1).
 class Standardiser {
  public:
   /// Estimates mean and scale on the rows of X (n x d). InputError for no
   /// rows or a non-finite value.
   void fit(const Eigen::MatrixXd& X);
 
+  /// fit() has succeeded.
   bool fitted() const noexcept { return mean_.size() > 0; }
   /// ConfigError before fit or for the wrong dimension.
   Eigen::VectorXd transform(const Eigen::VectorXd& x) const;
   /// transform for every row of X.
   Eigen::MatrixXd transform_rows(const Eigen::MatrixXd& X) const;
 
+  /// Per feature.
   const Eigen::VectorXd& mean() const noexcept { return mean_; }
+  /// Per feature: the population standard deviation, or 1 for a constant feature.
   const Eigen::VectorXd& scale() const noexcept { return scale_; }
 
  private:
