@@ -23,6 +23,7 @@
 
 namespace midhmi::decoder {
 
+/// What the grip command does with MCF-Net's per-window force estimates.
 enum class ForcePolicy { latch, settled, continuous, smoothed };
 
 /// "latch", "settled", "continuous", "smoothed".
@@ -43,8 +44,9 @@ inline ForcePolicy parse_force_policy(std::string_view s) {
   throw ConfigError("unknown force policy '" + std::string(s) + "' (expected latch, settled, continuous or smoothed)");
 }
 
+/// A force policy and its parameters, in windows (one window step each) and newtons.
 struct ForcePolicyParams {
-  ForcePolicy policy = ForcePolicy::settled;
+  ForcePolicy policy = ForcePolicy::settled;  ///< DecoderOptions::force sets its own default
   int latch_windows = 3;          ///< latch: estimates averaged before the command is held
   int settle_windows = 4;         ///< settled: the last estimates that must agree (at most kMaxSettleWindows)
   double settle_band_n = 1.0;     ///< settled: how far apart they may be (max - min, newtons)
@@ -52,10 +54,13 @@ struct ForcePolicyParams {
   double smoothing_windows = 4;   ///< smoothed: the moving average's time constant, in windows
 };
 
+/// The grip force command of one session, N, window by window.
 class ForceCommand {
  public:
+  /// The longest run of estimates `settled` compares.
   static constexpr int kMaxSettleWindows = 16;
 
+  /// Parameters out of range are brought into it (at least one window).
   explicit ForceCommand(const ForcePolicyParams& p = {}) noexcept : p_(p) {
     p_.latch_windows = std::max(1, p_.latch_windows);
     p_.settle_windows = std::clamp(p_.settle_windows, 1, kMaxSettleWindows);
@@ -91,9 +96,11 @@ class ForceCommand {
     return held_;
   }
 
+  /// Newtons, the latest command.
   double command() const noexcept { return held_; }
   /// The command is held (latch, settled) until the next transition.
   bool latched() const noexcept { return latched_; }
+  /// The parameters in use (after bringing them into range).
   const ForcePolicyParams& params() const noexcept { return p_; }
 
  private:

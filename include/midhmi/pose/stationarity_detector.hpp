@@ -10,6 +10,7 @@
 
 namespace midhmi {
 
+/// A zero-velocity detector: decides per hand IMU sample from the newest few whether the hand is at rest.
 class StationarityDetector {
  public:
   virtual ~StationarityDetector() = default;
@@ -23,27 +24,15 @@ class StationarityDetector {
   /// true = stationary (zero velocity).
   virtual bool is_stationary(const ImuHistory& recent) noexcept = 0;
 
+  /// Forgets any state kept between samples (the stateless tests keep none).
   virtual void reset() noexcept {}
+  /// The name the CLI and the configuration files use ("shoe", "ared", "mav", "labels", "mlp").
   virtual std::string_view name() const noexcept = 0;
 };
 
-}  // namespace midhmi
-
-#include <algorithm>
-#include <cmath>
-#include <string>
-
-#include "midhmi/core/error.hpp"
-
-namespace midhmi {
-
 /// A window given in seconds as a sample count at `rate_hz` (at least 1).
-inline std::size_t window_length(double window_s, double rate_hz) {
-  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
-    throw ConfigError("sampling rate must be positive, got " + std::to_string(rate_hz) + " Hz");
-  if (!(window_s >= 0.0) || !std::isfinite(window_s))
-    throw ConfigError("window length must be non-negative, got " + std::to_string(window_s) + " s");
-  return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(window_s * rate_hz)));
-}
+/// ConfigError for a rate that is not positive and finite, or a window
+/// that is negative or not finite.
+std::size_t window_length(double window_s, double rate_hz);
 
 }  // namespace midhmi
