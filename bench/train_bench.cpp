@@ -8,8 +8,8 @@
 
 #include <random>
 
-#include "midhmi/nn/train/adfnet.hpp"
-#include "midhmi/nn/train/mcfnet.hpp"
+#include "midhmi/train/adfnet.hpp"
+#include "midhmi/train/mcfnet.hpp"
 #include "midhmi/train/losses.hpp"
 #include "midhmi/train/optimizer.hpp"
 
@@ -17,6 +17,8 @@ namespace {
 
 using namespace midhmi;
 using namespace midhmi::nn::train;
+using midhmi::train::AdfNetTrain;
+using midhmi::train::McfNetTrain;
 using midhmi::nn::Mat;
 using midhmi::nn::Vec;
 

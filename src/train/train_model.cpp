@@ -7,8 +7,8 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/natural_order.hpp"
 #include "midhmi/core/version.hpp"
-#include "midhmi/nn/train/export.hpp"
-#include "midhmi/nn/train/rng.hpp"
+#include "midhmi/train/export.hpp"
+#include "midhmi/core/random.hpp"
 #include "midhmi/signal/dataset_split.hpp"
 #include "midhmi/signal/metrics.hpp"
 #include "midhmi/signal/preprocessing.hpp"
@@ -103,7 +103,7 @@ json per_recording(const std::vector<WindowRef>& windows, const std::vector<int>
   return out;
 }
 
-json gesture_metrics(nn::train::AdfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split) {
+json gesture_metrics(AdfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split) {
   const auto windows = all_windows(split);
   const auto predicted = predict_adf(net, windows, d.samples);
   std::vector<int> truth;
@@ -128,7 +128,7 @@ json gesture_metrics(nn::train::AdfNetTrain<float>& net, const Dataset& d, const
           {"per_recording", per_recording(windows, truth, predicted)}};
 }
 
-json force_metrics(nn::train::McfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split, int gesture,
+json force_metrics(McfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split, int gesture,
                    int sequence) {
   const auto seqs = gesture_sequences(split, gesture, sequence);
   std::vector<double> est, tgt;
@@ -200,8 +200,8 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
   const std::string scored_name = d.test.empty() ? (tail_validation ? "validation (tails)" : "validation") : "test";
   if (d.test.empty()) note("no test recordings: the metrics are on the validation split");
 
-  nn::train::ThreadPool pool(std::max(1, c.threads));
-  nn::train::Rng seeds(c.seed);
+  ThreadPool pool(std::max(1, c.threads));
+  Rng seeds(c.seed);
   json provenance = {{"midhmi", library_version()},
                      {"seed", c.seed},
                      {"threads", c.threads},
@@ -225,7 +225,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
   adf_cfg.hidden = c.hidden;
   adf_cfg.fusion = c.fusion;
   adf_cfg.validate();
-  out.adf = std::make_unique<nn::train::AdfNetTrain<float>>(adf_cfg, seeds.next(), c.adf.dropout);
+  out.adf = std::make_unique<AdfNetTrain<float>>(adf_cfg, seeds.next(), c.adf.dropout);
   const NetworkReport adf_rep = train_adf(*out.adf, d, c.adf, pool, seeds.next(), progress);
   provenance["networks"]["adf"] = network_json(adf_rep, "CA");
   seconds["adf"] = adf_rep.seconds;  // in the metrics only: the file stays the same bit for bit
@@ -249,7 +249,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
       cfg.lstm_hidden = c.lstm_hidden;
       cfg.fusion = c.mcf_fusion();
       cfg.validate("mcf." + name);
-      auto net = std::make_unique<nn::train::McfNetTrain<float>>(cfg, net_seed);
+      auto net = std::make_unique<McfNetTrain<float>>(cfg, net_seed);
       const NetworkReport rep = train_mcf(*net, d, int(g), c.mcf, pool, train_seed, progress);
       provenance["networks"]["mcf." + name] = network_json(rep, "R2");
       seconds["mcf." + name] = rep.seconds;
@@ -286,7 +286,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
       note("no stationarity MLP: " + missing + " has neither a hand IMU with motion capture nor hand_stationary ground truth");
     } else {
       const StationaritySamples train = concat(train_parts), val = concat(val_parts);
-      out.zupt = std::make_unique<nn::train::StationarityMlpTrain<float>>(zupt_seed);
+      out.zupt = std::make_unique<StationarityMlpTrain<float>>(zupt_seed);
       const NetworkReport rep = train_mlp(*out.zupt, train, val.y.empty() ? nullptr : &val, c.mlp, pool, zupt_train_seed, progress);
       provenance["networks"]["zupt"] = network_json(rep, "CA");
       seconds["zupt"] = rep.seconds;
@@ -324,10 +324,10 @@ TrainedModel train_stationarity_model(const std::vector<io::ImuCsv>& train, cons
   }
   for (const auto& t : validation) val_parts.push_back(stationarity_samples(t));
   const StationaritySamples tr = concat(train_parts), val = concat(val_parts);
-  nn::train::ThreadPool pool(std::max(1, c.threads));
-  nn::train::Rng seeds(c.seed);
+  ThreadPool pool(std::max(1, c.threads));
+  Rng seeds(c.seed);
   TrainedModel out;
-  out.zupt = std::make_unique<nn::train::StationarityMlpTrain<float>>(seeds.next());
+  out.zupt = std::make_unique<StationarityMlpTrain<float>>(seeds.next());
   const NetworkReport rep = train_mlp(*out.zupt, tr, &val, c.mlp, pool, seeds.next(), progress);
   json sources = json::array();
   for (const auto& t : train) sources.push_back(std::filesystem::path(t.source).filename().string());
@@ -345,9 +345,9 @@ namespace {
 
 io::SafetensorsWriter writer_of(TrainedModel& m) {
   io::SafetensorsWriter w;
-  if (m.adf) nn::train::add_tensors(w, m.adf->state_dict());
-  for (auto& [gesture, net] : m.mcf) nn::train::add_tensors(w, net->state_dict("mcf." + gesture));
-  if (m.zupt) nn::train::add_tensors(w, m.zupt->state_dict());
+  if (m.adf) add_tensors(w, m.adf->state_dict());
+  for (auto& [gesture, net] : m.mcf) add_tensors(w, net->state_dict("mcf." + gesture));
+  if (m.zupt) add_tensors(w, m.zupt->state_dict());
   w.set_metadata("midhmi", m.metadata.to_json_string());
   return w;
 }

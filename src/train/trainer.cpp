@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "midhmi/core/error.hpp"
-#include "midhmi/nn/train/rng.hpp"
+#include "midhmi/core/random.hpp"
 #include "midhmi/signal/metrics.hpp"
 #include "midhmi/train/losses.hpp"
 
@@ -14,16 +14,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using nn::train::BatchLayout;
-using nn::train::Rng;
 using nn::train::StateDict;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// Fisher-Yates with our own generator: the same seed shuffles the same way on any compiler.
-template <class V>
-void shuffle(V& v, Rng& rng) {
-  for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[std::size_t(rng.next() % i)]);
-}
 
 // Every value of a network's state, to keep the best epoch's.
 class Snapshot {
@@ -135,7 +128,7 @@ int argmax(const Eigen::Ref<const nn::Mat<float>>& logits, Eigen::Index col) {
 
 // ------------------------------------------------------------------ ADF-Net
 
-std::vector<int> predict_adf(nn::train::AdfNetTrain<float>& net, const std::vector<WindowRef>& windows,
+std::vector<int> predict_adf(AdfNetTrain<float>& net, const std::vector<WindowRef>& windows,
                              const signal::WindowSamples& samples) {
   net.set_training(false);
   std::vector<int> out;
@@ -162,8 +155,8 @@ double accuracy(const std::vector<WindowRef>& windows, const std::vector<int>& p
 
 }  // namespace
 
-NetworkReport train_adf(nn::train::AdfNetTrain<float>& net, const Dataset& d, const AdfTrainOptions& o,
-                        nn::train::ThreadPool& pool, std::uint64_t seed, const Progress& progress) {
+NetworkReport train_adf(AdfNetTrain<float>& net, const Dataset& d, const AdfTrainOptions& o,
+                        ThreadPool& pool, std::uint64_t seed, const Progress& progress) {
   const auto t_start = Clock::now();
   net.set_thread_pool(pool);
   net.set_emg_range(d.range.min.cast<float>(), d.range.max.cast<float>());
@@ -286,7 +279,7 @@ double r2_of(const std::vector<double>& y, const std::vector<double>& p) {
 
 }  // namespace
 
-void predict_mcf(nn::train::McfNetTrain<float>& net, const std::vector<std::vector<WindowRef>>& sequences,
+void predict_mcf(McfNetTrain<float>& net, const std::vector<std::vector<WindowRef>>& sequences,
                  const signal::WindowSamples& samples, std::vector<double>& estimates, std::vector<double>& targets) {
   net.set_training(false);
   estimates.clear();
@@ -306,8 +299,8 @@ void predict_mcf(nn::train::McfNetTrain<float>& net, const std::vector<std::vect
   }
 }
 
-NetworkReport train_mcf(nn::train::McfNetTrain<float>& net, const Dataset& d, int gesture, const McfTrainOptions& o,
-                        nn::train::ThreadPool& pool, std::uint64_t seed, const Progress& progress) {
+NetworkReport train_mcf(McfNetTrain<float>& net, const Dataset& d, int gesture, const McfTrainOptions& o,
+                        ThreadPool& pool, std::uint64_t seed, const Progress& progress) {
   const auto t_start = Clock::now();
   const std::string name = "mcf." + d.classes[std::size_t(gesture)];
   net.set_thread_pool(pool);
@@ -470,7 +463,7 @@ StationaritySamples stationarity_samples(const io::ImuCsv& trial) {
   return out;
 }
 
-double mlp_accuracy(nn::train::StationarityMlpTrain<float>& net, const StationaritySamples& s) {
+double mlp_accuracy(StationarityMlpTrain<float>& net, const StationaritySamples& s) {
   if (s.y.empty()) return 0;
   long right = 0;
   constexpr Eigen::Index kBatch = 1024;
@@ -482,8 +475,8 @@ double mlp_accuracy(nn::train::StationarityMlpTrain<float>& net, const Stationar
   return double(right) / double(s.y.size());
 }
 
-NetworkReport train_mlp(nn::train::StationarityMlpTrain<float>& net, const StationaritySamples& train,
-                        const StationaritySamples* validation, const MlpTrainOptions& o, nn::train::ThreadPool& pool,
+NetworkReport train_mlp(StationarityMlpTrain<float>& net, const StationaritySamples& train,
+                        const StationaritySamples* validation, const MlpTrainOptions& o, ThreadPool& pool,
                         std::uint64_t seed, const Progress& progress) {
   const auto t_start = Clock::now();
   if (train.y.empty()) throw InputError("zupt: no samples to train the stationarity MLP on");

@@ -1,19 +1,20 @@
-// Reproducibility: the same seed gives the same parameters; the same
-// inputs give bit-identical outputs and gradients at a given thread count
-// (1 vs 1, 2 vs 2, across runs and across network instances), and results
-// close to rounding across thread counts (1 vs 2).
+// Reproducibility of the networks in training form: the same seed gives the
+// same parameters; the same inputs give bit-identical outputs and gradients
+// at a given thread count (1 vs 1, 2 vs 2, across runs and across network
+// instances), and results close to rounding across thread counts (1 vs 2).
 #include <gtest/gtest.h>
 
 #include <functional>
 #include <random>
 
-#include "midhmi/nn/train/adfnet.hpp"
-#include "midhmi/nn/train/lstm.hpp"
-#include "midhmi/nn/train/mcfnet.hpp"
-#include "midhmi/nn/train/stationarity_mlp.hpp"
+#include "midhmi/train/adfnet.hpp"
+#include "midhmi/train/mcfnet.hpp"
+#include "midhmi/train/stationarity_mlp.hpp"
 
-namespace midhmi::nn::train {
+namespace midhmi::train {
 namespace {
+
+using nn::train::zero_batch;
 
 template <class T>
 Mat<T> random_batch(Index rows, const BatchLayout& l, std::uint32_t seed) {
@@ -67,60 +68,6 @@ std::vector<float> adf_run(int threads) {
     net.backward(d);
   }
   return everything(net, logits);
-}
-
-// Splitting the work must not change the arithmetic beyond rounding: the
-// threaded paths of every layer that splits (convolution and BatchNorm
-// inside a ResBlock, Linear, LSTM) against the serial ones, in double.
-TEST(Determinism, ThreadedLayersEqualSerialOnesToRounding) {
-  ThreadPool two(2);
-  const BatchLayout l = BatchLayout::make(9, 61, 2);  // 585 columns, 9 windows: uneven halves
-  const Mat<double> x = random_batch<double>(5, l, 7), dy = random_batch<double>(5, l, 8);
-  auto run_block = [&](ThreadPool& pool) {
-    ResBlock<double> block(5, 5);
-    Rng init(3);
-    block.init(init);
-    StateDict<double> s;
-    block.state("", s);
-    std::vector<double> v;
-    const Mat<double> y = block.forward(x, l, pool);
-    const Mat<double> dx = block.backward(dy, pool);
-    v.insert(v.end(), y.data(), y.data() + y.size());
-    v.insert(v.end(), dx.data(), dx.data() + dx.size());
-    for (auto* p : s.parameters()) v.insert(v.end(), p->grad.data(), p->grad.data() + p->grad.size());
-    for (const auto& e : s.entries())
-      if (e.kind == StateDict<double>::Kind::buffer)
-        v.insert(v.end(), e.tensor->value.data(), e.tensor->value.data() + e.tensor->value.size());
-    return v;
-  };
-  auto run_linear_lstm = [&](ThreadPool& pool) {
-    Linear<double> fc(6, 4);
-    Lstm<double> lstm(4, 3);
-    Rng init(4);
-    fc.init(init);
-    lstm.init(init);
-    StateDict<double> s;
-    fc.state("fc", s);
-    lstm.state("lstm", s);
-    const Mat<double> in = Mat<double>::NullaryExpr(6, 600, [](Index i) { return std::sin(0.37 * double(i)); });
-    const Mat<double> h = lstm.forward(fc.forward(in, pool), 100, pool);
-    const Mat<double> dh = Mat<double>::NullaryExpr(3, 600, [](Index i) { return std::cos(0.11 * double(i)); });
-    const Mat<double> dx = fc.backward(lstm.backward(dh, pool), pool);
-    std::vector<double> v(h.data(), h.data() + h.size());
-    v.insert(v.end(), dx.data(), dx.data() + dx.size());
-    for (auto* p : s.parameters()) v.insert(v.end(), p->grad.data(), p->grad.data() + p->grad.size());
-    return v;
-  };
-  for (auto run : {std::function<std::vector<double>(ThreadPool&)>(run_block),
-                   std::function<std::vector<double>(ThreadPool&)>(run_linear_lstm)}) {
-    const auto a = run(serial_pool()), b = run(two);
-    ASSERT_EQ(a.size(), b.size());
-    double worst = 0;
-    for (std::size_t i = 0; i < a.size(); ++i)
-      worst = std::max(worst, std::abs(a[i] - b[i]) / std::max(1.0, std::abs(a[i])));
-    EXPECT_LT(worst, 1e-12);
-    EXPECT_EQ(run(two), b);
-  }
 }
 
 TEST(Determinism, SameSeedSameParameters) {
@@ -199,4 +146,4 @@ TEST(Determinism, StationarityMlpBitIdenticalAtAGivenThreadCount) {
 }
 
 }  // namespace
-}  // namespace midhmi::nn::train
+}  // namespace midhmi::train

@@ -5,14 +5,14 @@
 #include <gtest/gtest.h>
 
 #include "gradient_check.hpp"
-#include "midhmi/nn/train/adfnet.hpp"
-#include "midhmi/nn/train/mcfnet.hpp"
-#include "midhmi/nn/train/stationarity_mlp.hpp"
+#include "midhmi/train/adfnet.hpp"
+#include "midhmi/train/mcfnet.hpp"
+#include "midhmi/train/stationarity_mlp.hpp"
 
-namespace midhmi::nn::train {
+namespace midhmi::train {
 namespace {
 
-using namespace test;
+using namespace nn::train::test;
 
 // Random quaternion columns of both signs (the networks make them canonical).
 Matd random_quaternions(const BatchLayout& l, std::mt19937& rng) {
@@ -115,4 +115,4 @@ TEST(NetworkGradients, StationarityMlp) {
 }
 
 }  // namespace
-}  // namespace midhmi::nn::train
+}  // namespace midhmi::train

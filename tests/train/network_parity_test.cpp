@@ -9,12 +9,12 @@
 #include "midhmi/models/adfnet.hpp"
 #include "midhmi/models/mcfnet.hpp"
 #include "midhmi/models/stationarity_mlp.hpp"
-#include "midhmi/nn/train/adfnet.hpp"
-#include "midhmi/nn/train/export.hpp"
-#include "midhmi/nn/train/mcfnet.hpp"
-#include "midhmi/nn/train/stationarity_mlp.hpp"
+#include "midhmi/train/adfnet.hpp"
+#include "midhmi/train/export.hpp"
+#include "midhmi/train/mcfnet.hpp"
+#include "midhmi/train/stationarity_mlp.hpp"
 
-namespace midhmi::nn::train {
+namespace midhmi::train {
 namespace {
 
 using midhmi::test::Fixture;
@@ -306,4 +306,4 @@ TEST(TrainExport, AModelFileWrittenFromTheTrainingFormLoadsStrictly) {
 }
 
 }  // namespace
-}  // namespace midhmi::nn::train
+}  // namespace midhmi::train

@@ -63,9 +63,9 @@ struct TrainData {
 /// What training made: the networks in training form, the file's metadata
 /// and the metrics of the test split (the validation split without one).
 struct TrainedModel {
-  std::unique_ptr<nn::train::AdfNetTrain<float>> adf;
-  std::map<std::string, std::unique_ptr<nn::train::McfNetTrain<float>>> mcf;  ///< by gesture name
-  std::unique_ptr<nn::train::StationarityMlpTrain<float>> zupt;
+  std::unique_ptr<AdfNetTrain<float>> adf;
+  std::map<std::string, std::unique_ptr<McfNetTrain<float>>> mcf;  ///< by gesture name
+  std::unique_ptr<StationarityMlpTrain<float>> zupt;
   models::ModelMetadata metadata;
   nlohmann::json metrics;
   std::vector<std::string> notices;  ///< what was skipped and why

@@ -16,10 +16,10 @@
 #include <vector>
 
 #include "midhmi/io/imu_csv.hpp"
-#include "midhmi/nn/train/adfnet.hpp"
-#include "midhmi/nn/train/mcfnet.hpp"
-#include "midhmi/nn/train/stationarity_mlp.hpp"
-#include "midhmi/nn/train/thread_pool.hpp"
+#include "midhmi/train/adfnet.hpp"
+#include "midhmi/train/mcfnet.hpp"
+#include "midhmi/train/stationarity_mlp.hpp"
+#include "midhmi/core/thread_pool.hpp"
 #include "midhmi/train/dataset.hpp"
 #include "midhmi/train/optimizer.hpp"
 
@@ -76,11 +76,11 @@ struct NetworkReport {
 
 /// Trains ADF-Net on the dataset's train split, selecting on validation CA
 /// (the train split itself when there is no validation split).
-NetworkReport train_adf(nn::train::AdfNetTrain<float>& net, const Dataset& data, const AdfTrainOptions& o,
-                        nn::train::ThreadPool& pool, std::uint64_t seed, const Progress& progress = {});
+NetworkReport train_adf(AdfNetTrain<float>& net, const Dataset& data, const AdfTrainOptions& o,
+                        ThreadPool& pool, std::uint64_t seed, const Progress& progress = {});
 
 /// Predictions of ADF-Net (eval mode) for every window of a split, in all_windows() order.
-std::vector<int> predict_adf(nn::train::AdfNetTrain<float>& net, const std::vector<WindowRef>& windows,
+std::vector<int> predict_adf(AdfNetTrain<float>& net, const std::vector<WindowRef>& windows,
                              const signal::WindowSamples& samples);
 
 /// Sequences of `length` consecutive windows of one gesture (consecutive
@@ -89,11 +89,11 @@ std::vector<std::vector<WindowRef>> gesture_sequences(const std::vector<SessionD
 
 /// Trains one MCF-Net on the sequences of its gesture; force_scale and
 /// force_offset come from the training targets (std, at least 1 N; mean).
-NetworkReport train_mcf(nn::train::McfNetTrain<float>& net, const Dataset& data, int gesture, const McfTrainOptions& o,
-                        nn::train::ThreadPool& pool, std::uint64_t seed, const Progress& progress = {});
+NetworkReport train_mcf(McfNetTrain<float>& net, const Dataset& data, int gesture, const McfTrainOptions& o,
+                        ThreadPool& pool, std::uint64_t seed, const Progress& progress = {});
 
 /// Force estimates (eval mode, zero state at each sequence start) and their targets.
-void predict_mcf(nn::train::McfNetTrain<float>& net, const std::vector<std::vector<WindowRef>>& sequences,
+void predict_mcf(McfNetTrain<float>& net, const std::vector<std::vector<WindowRef>>& sequences,
                  const signal::WindowSamples& samples, std::vector<double>& estimates, std::vector<double>& targets);
 
 /// Samples for the stationarity MLP: the contract's 36 inputs and a label.
@@ -110,11 +110,11 @@ std::optional<StationaritySamples> stationarity_samples(const io::Recording& r, 
 /// From an IMU CSV with a stationarity column (e.g. the PyShoe trials' zv_vicon).
 StationaritySamples stationarity_samples(const io::ImuCsv& trial);
 
-NetworkReport train_mlp(nn::train::StationarityMlpTrain<float>& net, const StationaritySamples& train,
-                        const StationaritySamples* validation, const MlpTrainOptions& o, nn::train::ThreadPool& pool,
+NetworkReport train_mlp(StationarityMlpTrain<float>& net, const StationaritySamples& train,
+                        const StationaritySamples* validation, const MlpTrainOptions& o, ThreadPool& pool,
                         std::uint64_t seed, const Progress& progress = {});
 
 /// Accuracy of the MLP's decisions on samples.
-double mlp_accuracy(nn::train::StationarityMlpTrain<float>& net, const StationaritySamples& s);
+double mlp_accuracy(StationarityMlpTrain<float>& net, const StationaritySamples& s);
 
 }  // namespace midhmi::train

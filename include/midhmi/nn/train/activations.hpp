@@ -7,7 +7,7 @@
 // relu(0) = 0 keeps the batch padding zero; sigmoid(0) = 1/2 does not, so
 // its batch form takes the layout and re-zeroes the padding.
 #include "midhmi/nn/train/batch.hpp"
-#include "midhmi/nn/train/thread_pool.hpp"
+#include "midhmi/core/thread_pool.hpp"
 
 namespace midhmi::nn::train {
 
@@ -19,7 +19,7 @@ class Relu {
  public:
   In<T> forward(In<T> x, ThreadPool& pool) {
     auto y = y_.resize(x.rows(), x.cols());
-    pool.parallel_for(0, x.cols(), kMinElementwisePart, [&](int, Range r) {
+    pool.parallel_for(0, x.cols(), kMinElementwisePart, [&](int, IndexRange r) {
       y.middleCols(r.begin, r.size()) = x.middleCols(r.begin, r.size()).cwiseMax(T(0));
     });
     return y_.view();
@@ -27,7 +27,7 @@ class Relu {
   In<T> backward(In<T> dy, ThreadPool& pool) {
     const auto y = y_.view();
     auto dx = dx_.resize(dy.rows(), dy.cols());
-    pool.parallel_for(0, dy.cols(), kMinElementwisePart, [&](int, Range r) {
+    pool.parallel_for(0, dy.cols(), kMinElementwisePart, [&](int, IndexRange r) {
       dx.middleCols(r.begin, r.size()) =
           (y.middleCols(r.begin, r.size()).array() > T(0)).select(dy.middleCols(r.begin, r.size()), T(0));
     });

@@ -21,7 +21,7 @@
 
 #include "midhmi/nn/train/batch.hpp"
 #include "midhmi/nn/train/parameters.hpp"
-#include "midhmi/nn/train/thread_pool.hpp"
+#include "midhmi/core/thread_pool.hpp"
 
 namespace midhmi::nn::train {
 
@@ -151,7 +151,7 @@ class BatchNorm1d {
  private:
   template <class F>
   void for_windows(ThreadPool& pool, F&& f) {
-    pool.parallel_for(0, l_.n, kMinWindows, [&](int, Range r) {
+    pool.parallel_for(0, l_.n, kMinWindows, [&](int, IndexRange r) {
       for (Index w = r.begin; w < r.end; ++w) f(int(w));
     });
   }
@@ -161,7 +161,7 @@ class BatchNorm1d {
     const int parts = pool.parts_for(l_.n, kMinWindows);
     if (int(partial_.size()) < parts) partial_.resize(std::size_t(parts));
     pool.run(parts, [&](int p) {
-      const Range r = part_of(0, l_.n, parts, p);
+      const IndexRange r = part_of(0, l_.n, parts, p);
       Vec<T>& s = partial_[std::size_t(p)];
       s.setZero(c_);
       for (Index w = r.begin; w < r.end; ++w) s += f(int(w));

@@ -39,7 +39,7 @@ class ChannelAttention {
     const auto a = sig_.forward(dec_.forward(relu_.forward(enc_.forward(z, pool), pool), pool));
     auto y = y_.resize(c_, l.cols());
     zero_padding<T>(y, l);
-    pool.parallel_for(0, l.n, 1, [&](int, Range r) {
+    pool.parallel_for(0, l.n, 1, [&](int, IndexRange r) {
       for (Index w = r.begin; w < r.end; ++w)
         window(y, l, int(w)) = (window(f, l, int(w)).array().colwise() * a.col(w).array()).matrix();
     });
@@ -55,7 +55,7 @@ class ChannelAttention {
     const auto dz = enc_.backward(relu_.backward(dec_.backward(sig_.backward(da_.view()), pool), pool), pool);
     auto df = df_.resize(c_, l.cols());
     zero_padding<T>(df, l);
-    pool.parallel_for(0, l.n, 1, [&](int, Range r) {
+    pool.parallel_for(0, l.n, 1, [&](int, IndexRange r) {
       for (Index w = r.begin; w < r.end; ++w)
         window(df, l, int(w)) =
             ((window(dy, l, int(w)).array().colwise() * a.col(w).array()).colwise() + dz.col(w).array() / T(l.t))

@@ -16,7 +16,7 @@
 
 #include "midhmi/nn/train/batch.hpp"
 #include "midhmi/nn/train/init.hpp"
-#include "midhmi/nn/train/thread_pool.hpp"
+#include "midhmi/core/thread_pool.hpp"
 
 namespace midhmi::nn::train {
 
@@ -67,7 +67,7 @@ class Conv1d {
     const BatchLayout lo = output_layout(l);
     auto y = y_.resize(out_, l.cols());
     const int p = padding();
-    pool.parallel_for(lo.span_begin(), lo.span_end(), kMinPart, [&](int, Range r) {
+    pool.parallel_for(lo.span_begin(), lo.span_end(), kMinPart, [&](int, IndexRange r) {
       auto ys = y.middleCols(r.begin, r.size());
       ys.colwise() = bias_.value;
       for (int j = 0; j < k_; ++j) ys.noalias() += taps_[std::size_t(j)] * x.middleCols(r.begin + j - p, r.size());
@@ -93,7 +93,7 @@ class Conv1d {
       gb_.resize(std::size_t(parts));
     }
     pool.run(parts, [&](int part) {
-      const Range r = part_of(lo.span_begin(), lo.span_end(), parts, part);
+      const IndexRange r = part_of(lo.span_begin(), lo.span_end(), parts, part);
       Mat<T>& gw = gw_[std::size_t(part)];
       gw.resize(out_, Index(in_) * k_);
       const auto dys = dy.middleCols(r.begin, r.size());
@@ -112,7 +112,7 @@ class Conv1d {
 
     if (!need_dx) return dx_.resize(in_, 0);
     auto dx = dx_.resize(in_, l.cols());
-    pool.parallel_for(l.span_begin(), l.span_end(), kMinPart, [&](int, Range r) {
+    pool.parallel_for(l.span_begin(), l.span_end(), kMinPart, [&](int, IndexRange r) {
       auto dxs = dx.middleCols(r.begin, r.size());
       dxs.noalias() = taps_[0].transpose() * dy.middleCols(r.begin + p, r.size());
       for (int j = 1; j < k_; ++j)

@@ -5,7 +5,7 @@
 // thread in column order: the same seed and the same sequence of calls give
 // the same masks at every thread count.
 #include "midhmi/nn/train/batch.hpp"
-#include "midhmi/nn/train/rng.hpp"
+#include "midhmi/core/random.hpp"
 
 namespace midhmi::nn::train {
 

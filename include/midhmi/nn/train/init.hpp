@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "midhmi/nn/train/parameters.hpp"
-#include "midhmi/nn/train/rng.hpp"
+#include "midhmi/core/random.hpp"
 
 namespace midhmi::nn::train {
 

@@ -8,7 +8,7 @@
 
 #include "midhmi/nn/train/batch.hpp"
 #include "midhmi/nn/train/init.hpp"
-#include "midhmi/nn/train/thread_pool.hpp"
+#include "midhmi/core/thread_pool.hpp"
 
 namespace midhmi::nn::train {
 
@@ -46,7 +46,7 @@ class Linear {
     x_.set(x);
     auto y = y_.resize(out_, x.cols());
     const auto w = W();
-    pool.parallel_for(0, x.cols(), kMinPart, [&](int, Range r) {
+    pool.parallel_for(0, x.cols(), kMinPart, [&](int, IndexRange r) {
       auto ys = y.middleCols(r.begin, r.size());
       ys.colwise() = bias_.value;
       ys.noalias() += w * x.middleCols(r.begin, r.size());
@@ -65,7 +65,7 @@ class Linear {
       gb_.resize(std::size_t(parts));
     }
     pool.run(parts, [&](int p) {
-      const Range r = part_of(0, x.cols(), parts, p);
+      const IndexRange r = part_of(0, x.cols(), parts, p);
       gw_[std::size_t(p)].noalias() = dy.middleCols(r.begin, r.size()) * x.middleCols(r.begin, r.size()).transpose();
       gb_[std::size_t(p)] = dy.middleCols(r.begin, r.size()).rowwise().sum();
     });
@@ -78,7 +78,7 @@ class Linear {
     if (!need_dx) return dx_.resize(in_, 0);
     auto dx = dx_.resize(in_, x.cols());
     const auto w = W();
-    pool.parallel_for(0, x.cols(), kMinPart, [&](int, Range r) {
+    pool.parallel_for(0, x.cols(), kMinPart, [&](int, IndexRange r) {
       dx.middleCols(r.begin, r.size()).noalias() = w.transpose() * dy.middleCols(r.begin, r.size());
     });
     return dx_.view();

@@ -20,7 +20,7 @@
 // the states h0, c0, h_n, c_n are H x S.
 #include "midhmi/nn/train/batch.hpp"
 #include "midhmi/nn/train/init.hpp"
-#include "midhmi/nn/train/thread_pool.hpp"
+#include "midhmi/core/thread_pool.hpp"
 
 namespace midhmi::nn::train {
 
@@ -66,7 +66,7 @@ class Lstm {
     x_.set(x);
     // Gate inputs of every step in one product, sequence-major like x.
     auto xg = xg_.resize(G, x.cols());
-    pool.parallel_for(0, x.cols(), 256, [&](int, Range r) {
+    pool.parallel_for(0, x.cols(), 256, [&](int, IndexRange r) {
       auto part = xg.middleCols(r.begin, r.size());
       part.colwise() = b_ih_.value + b_hh_.value;
       part.noalias() += Wih() * x.middleCols(r.begin, r.size());
@@ -151,7 +151,7 @@ class Lstm {
     Eigen::Map<RowMajor>(w_ih_.grad.data(), G, in_).noalias() += dgs * x.transpose();
     if (!need_dx) return dx_.resize(in_, 0);
     auto dx = dx_.resize(in_, x.cols());
-    pool.parallel_for(0, x.cols(), 256, [&](int, Range r) {
+    pool.parallel_for(0, x.cols(), 256, [&](int, IndexRange r) {
       dx.middleCols(r.begin, r.size()).noalias() = Wih().transpose() * dgs.middleCols(r.begin, r.size());
     });
     return dx_.view();

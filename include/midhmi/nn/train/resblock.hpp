@@ -49,7 +49,7 @@ class ResBlock {
     const auto h = relu_.forward(bn1_.forward(conv1_.forward(x, l, pool), l, pool), pool);
     const auto u = bn2_.forward(conv2_.forward(h, l, pool), l, pool);
     auto y = y_.resize(c_, l.cols());
-    pool.parallel_for(0, l.cols(), kMinElementwisePart, [&](int, Range r) {
+    pool.parallel_for(0, l.cols(), kMinElementwisePart, [&](int, IndexRange r) {
       y.middleCols(r.begin, r.size()) =
           (x.middleCols(r.begin, r.size()) + u.middleCols(r.begin, r.size())).cwiseMax(T(0));
     });
@@ -61,7 +61,7 @@ class ResBlock {
   In<T> backward(In<T> dy, ThreadPool& pool, bool need_dx = true) {
     const auto y = y_.view();
     auto ds = ds_.resize(dy.rows(), dy.cols());
-    pool.parallel_for(0, dy.cols(), kMinElementwisePart, [&](int, Range r) {
+    pool.parallel_for(0, dy.cols(), kMinElementwisePart, [&](int, IndexRange r) {
       ds.middleCols(r.begin, r.size()) =
           (y.middleCols(r.begin, r.size()).array() > T(0)).select(dy.middleCols(r.begin, r.size()), T(0));
     });
@@ -73,7 +73,7 @@ class ResBlock {
     }
     const auto d = conv1_.backward(dconv1, pool);
     auto dx = dx_.resize(c_, d.cols());
-    pool.parallel_for(0, d.cols(), kMinElementwisePart, [&](int, Range r) {
+    pool.parallel_for(0, d.cols(), kMinElementwisePart, [&](int, IndexRange r) {
       dx.middleCols(r.begin, r.size()) = d.middleCols(r.begin, r.size()) + ds.middleCols(r.begin, r.size());
     });
     return dx_.view();

@@ -31,7 +31,7 @@ class TemporalAttention {
     d = f.colwise().mean();
     const auto a = sig_.forward(conv_.forward(d_.view(), l, pool), l);
     auto y = y_.resize(f.rows(), l.cols());
-    pool.parallel_for(0, l.cols(), kMinElementwisePart, [&](int, Range r) {
+    pool.parallel_for(0, l.cols(), kMinElementwisePart, [&](int, IndexRange r) {
       y.middleCols(r.begin, r.size()) =
           (f.middleCols(r.begin, r.size()).array().rowwise() * (a.middleCols(r.begin, r.size()).array() + T(1)).row(0))
               .matrix();
@@ -47,7 +47,7 @@ class TemporalAttention {
     const auto dd = conv_.backward(sig_.backward(da_.view()), pool);
     auto df = df_.resize(f.rows(), l_.cols());
     const T inv_c = T(1) / T(f.rows());
-    pool.parallel_for(0, l_.cols(), kMinElementwisePart, [&](int, Range r) {
+    pool.parallel_for(0, l_.cols(), kMinElementwisePart, [&](int, IndexRange r) {
       const Index b = r.begin, n = r.size();
       df.middleCols(b, n) =
           ((dy.middleCols(b, n).array().rowwise() * (a.middleCols(b, n).array() + T(1)).row(0)).rowwise() +

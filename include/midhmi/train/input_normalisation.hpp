@@ -7,8 +7,9 @@
 // may hold anything.
 #include "midhmi/nn/train/batch.hpp"
 #include "midhmi/nn/train/parameters.hpp"
+#include "midhmi/train/layers.hpp"
 
-namespace midhmi::nn::train {
+namespace midhmi::train {
 
 template <class T>
 class EmgMinMax {
@@ -54,4 +55,4 @@ void canonicalise_quaternions(In<T> q, const BatchLayout& l, Out<T> out) {
     for (Index c = l.first(w); c < l.first(w) + l.t; ++c) out.col(c) = (q(0, c) < T(0) ? T(-1) : T(1)) * q.col(c);
 }
 
-}  // namespace midhmi::nn::train
+}  // namespace midhmi::train

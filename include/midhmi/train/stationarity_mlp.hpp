@@ -5,8 +5,12 @@
 // raw units), with the standardisation buffers norm.mean and norm.std.
 #include "midhmi/nn/train/activations.hpp"
 #include "midhmi/nn/train/linear.hpp"
+#include "midhmi/train/layers.hpp"
 
-namespace midhmi::nn::train {
+namespace midhmi::train {
+
+using nn::train::Linear;
+using nn::train::Relu;
 
 template <class T = float>
 class StationarityMlpTrain {
@@ -84,4 +88,4 @@ class StationarityMlpTrain {
   std::vector<Param<T>*> params_;
 };
 
-}  // namespace midhmi::nn::train
+}  // namespace midhmi::train

@@ -6,7 +6,7 @@
 
 #include "fixture.hpp"
 #include "midhmi/nn/train/channel_attention.hpp"
-#include "midhmi/nn/train/export.hpp"
+#include "midhmi/train/export.hpp"
 #include "midhmi/nn/train/feature_extractor.hpp"
 #include "midhmi/nn/train/linear.hpp"
 #include "midhmi/nn/train/lstm.hpp"
@@ -17,6 +17,7 @@ namespace {
 
 using midhmi::test::Fixture;
 using midhmi::test::matches_reference;
+using midhmi::train::read_tensors;
 
 template <class T>
 class TrainLayerParity : public ::testing::Test {};

@@ -10,8 +10,9 @@
 
 #include "midhmi/io/safetensors.hpp"
 #include "midhmi/nn/train/parameters.hpp"
+#include "midhmi/train/layers.hpp"
 
-namespace midhmi::nn::train {
+namespace midhmi::train {
 
 template <class T>
 void add_tensors(io::SafetensorsWriter& out, const StateDict<T>& state) {
@@ -48,4 +49,4 @@ void read_tensors(const io::SafetensorsFile& file, const StateDict<T>& state) {
   }
 }
 
-}  // namespace midhmi::nn::train
+}  // namespace midhmi::train

@@ -18,9 +18,18 @@
 #include "midhmi/nn/train/channel_attention.hpp"
 #include "midhmi/nn/train/dropout.hpp"
 #include "midhmi/nn/train/feature_extractor.hpp"
-#include "midhmi/nn/train/input_normalisation.hpp"
+#include "midhmi/train/input_normalisation.hpp"
+#include "midhmi/train/layers.hpp"
 
-namespace midhmi::nn::train {
+namespace midhmi::train {
+
+using nn::train::ChannelAttention;
+using nn::train::ChannelConcat;
+using nn::train::Dropout;
+using nn::train::FeatureExtractor;
+using nn::train::Linear;
+using nn::train::MeanOverTime;
+using nn::train::Relu;
 
 template <class T = float>
 class AdfNetTrain {
@@ -224,4 +233,4 @@ class AdfNetTrain {
   std::vector<Param<T>*> params_;
 };
 
-}  // namespace midhmi::nn::train
+}  // namespace midhmi::train

@@ -17,13 +17,23 @@
 
 #include "midhmi/models/network_config.hpp"
 #include "midhmi/nn/train/feature_extractor.hpp"
-#include "midhmi/nn/train/input_normalisation.hpp"
+#include "midhmi/train/input_normalisation.hpp"
 #include "midhmi/nn/train/linear.hpp"
 #include "midhmi/nn/train/lstm.hpp"
 #include "midhmi/nn/train/pooling.hpp"
 #include "midhmi/nn/train/temporal_attention.hpp"
+#include "midhmi/train/layers.hpp"
 
-namespace midhmi::nn::train {
+namespace midhmi::train {
+
+using nn::train::ChannelConcat;
+using nn::train::Conv1d;
+using nn::train::FeatureExtractor;
+using nn::train::Linear;
+using nn::train::Lstm;
+using nn::train::MeanOverTime;
+using nn::train::Relu;
+using nn::train::TemporalAttention;
 
 template <class T = float>
 class McfNetTrain {
@@ -199,4 +209,4 @@ class McfNetTrain {
   std::vector<Param<T>*> params_;
 };
 
-}  // namespace midhmi::nn::train
+}  // namespace midhmi::train

@@ -1,5 +1,6 @@
 #pragma once
-// A tiny thread pool for training, built so that results are reproducible.
+// The library's thread pool (training, and anything else that splits work),
+// built so that results are reproducible.
 //
 // Work is split STATICALLY: a range of n items is cut into P parts,
 // part p = [n p / P, n (p + 1) / P), and part p always runs on thread p (the
@@ -10,29 +11,30 @@
 // thread counts cut the sums differently and agree only to rounding.
 //
 // One caller at a time; a job must not call back into the pool (no nesting).
-#include <Eigen/Core>
 #include <algorithm>
 #include <condition_variable>
+#include <cstddef>
 #include <cstdint>
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "midhmi/core/error.hpp"
 
-namespace midhmi::nn::train {
+namespace midhmi {
 
 /// The half-open range [begin, end).
-struct Range {
-  Eigen::Index begin = 0, end = 0;
-  Eigen::Index size() const noexcept { return end - begin; }
+struct IndexRange {
+  std::ptrdiff_t begin = 0, end = 0;
+  std::ptrdiff_t size() const noexcept { return end - begin; }
 };
 
 /// Part p of `parts` equal parts of [begin, end).
-inline Range part_of(Eigen::Index begin, Eigen::Index end, int parts, int p) noexcept {
-  const Eigen::Index n = end - begin;
+inline IndexRange part_of(std::ptrdiff_t begin, std::ptrdiff_t end, int parts, int p) noexcept {
+  const std::ptrdiff_t n = end - begin;
   return {begin + n * p / parts, begin + n * (p + 1) / parts};
 }
 
@@ -60,9 +62,9 @@ class ThreadPool {
   /// How many parts a range of n items is cut into: as many as there are
   /// threads, but no part smaller than min_part (so that small work is not
   /// paid for in wake-ups). Depends only on n, min_part and size().
-  int parts_for(Eigen::Index n, Eigen::Index min_part) const noexcept {
-    const Eigen::Index by_size = std::max<Eigen::Index>(1, n / std::max<Eigen::Index>(1, min_part));
-    return int(std::min<Eigen::Index>(threads_, by_size));
+  int parts_for(std::ptrdiff_t n, std::ptrdiff_t min_part) const noexcept {
+    const std::ptrdiff_t by_size = std::max<std::ptrdiff_t>(1, n / std::max<std::ptrdiff_t>(1, min_part));
+    return int(std::min<std::ptrdiff_t>(threads_, by_size));
   }
 
   /// Runs f(p) for p = 0 .. parts - 1 (parts <= size()), part p on thread p;
@@ -95,9 +97,9 @@ class ThreadPool {
       }
   }
 
-  /// f(p, Range) for the parts_for(end - begin, min_part) static parts of [begin, end).
+  /// f(p, IndexRange) for the parts_for(end - begin, min_part) static parts of [begin, end).
   template <class F>
-  void parallel_for(Eigen::Index begin, Eigen::Index end, Eigen::Index min_part, F&& f) {
+  void parallel_for(std::ptrdiff_t begin, std::ptrdiff_t end, std::ptrdiff_t min_part, F&& f) {
     const int parts = parts_for(end - begin, min_part);
     run(parts, [&](int p) { f(p, part_of(begin, end, parts, p)); });
   }
@@ -143,4 +145,4 @@ inline ThreadPool& serial_pool() {
   return pool;
 }
 
-}  // namespace midhmi::nn::train
+}  // namespace midhmi

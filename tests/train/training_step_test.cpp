@@ -7,10 +7,10 @@
 #include "fixture.hpp"
 #include "midhmi/models/adfnet.hpp"
 #include "midhmi/models/mcfnet.hpp"
-#include "midhmi/nn/train/adfnet.hpp"
-#include "midhmi/nn/train/export.hpp"
-#include "midhmi/nn/train/mcfnet.hpp"
-#include "midhmi/nn/train/stationarity_mlp.hpp"
+#include "midhmi/train/adfnet.hpp"
+#include "midhmi/train/export.hpp"
+#include "midhmi/train/mcfnet.hpp"
+#include "midhmi/train/stationarity_mlp.hpp"
 #include "midhmi/train/losses.hpp"
 #include "midhmi/train/optimizer.hpp"
 
@@ -112,8 +112,8 @@ class TrainingStep : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(TrainingStep, AdfNetMatchesPyTorch) {
   const Fixture f("train_adf_" + GetParam());
-  nn::train::AdfNetTrain<double> net(models::AdfConfig::from_json(f.midhmi()["networks"]["adf"]), 7);
-  nn::train::read_tensors(f.file(), net.state_dict());
+  AdfNetTrain<double> net(models::AdfConfig::from_json(f.midhmi()["networks"]["adf"]), 7);
+  read_tensors(f.file(), net.state_dict());
   net.set_training(true);
   const auto& es = f.shape("input.emg");
   const BatchLayout l = net.layout(int(es[0]), int(es[2]));
@@ -129,8 +129,8 @@ TEST_P(TrainingStep, AdfNetMatchesPyTorch) {
 
 TEST_P(TrainingStep, McfNetMatchesPyTorch) {
   const Fixture f("train_mcf_" + GetParam());
-  nn::train::McfNetTrain<double> net(models::McfConfig::from_json(f.midhmi()["networks"]["mcf.CG"], "mcf.CG"), 7);
-  nn::train::read_tensors(f.file(), net.state_dict("mcf.CG"));
+  McfNetTrain<double> net(models::McfConfig::from_json(f.midhmi()["networks"]["mcf.CG"], "mcf.CG"), 7);
+  read_tensors(f.file(), net.state_dict("mcf.CG"));
   net.set_training(true);
   const auto& es = f.shape("input.emg");  // [S, L, Cs, T]
   const int S = int(es[0]), L = int(es[1]);
@@ -150,8 +150,8 @@ INSTANTIATE_TEST_SUITE_P(Variants, TrainingStep, ::testing::Values("dual_att", "
 
 TEST(TrainingStepMlp, StationarityMlpMatchesPyTorch) {
   const Fixture f("train_zupt_mlp");
-  nn::train::StationarityMlpTrain<double> net(7);
-  nn::train::read_tensors(f.file(), net.state_dict());
+  StationarityMlpTrain<double> net(7);
+  read_tensors(f.file(), net.state_dict());
   const auto n = f.shape("input.imu")[0];
   const nn::Mat<double> logits = net.forward(Fixture::window<double>(f.input("imu"), 0, n, 36).transpose());
   const LossAndGradient ce = cross_entropy(logits, targets_of(f));
@@ -164,8 +164,8 @@ TEST(TrainingStepMlp, StationarityMlpMatchesPyTorch) {
 // The same step in float32 lands on PyTorch's float32 loss.
 TEST(TrainingStepFloat, LossesMatchPyTorchFloat32) {
   const Fixture f("train_adf_dual_att");
-  nn::train::AdfNetTrain<float> net(models::AdfConfig::from_json(f.midhmi()["networks"]["adf"]), 7);
-  nn::train::read_tensors(f.file(), net.state_dict());
+  AdfNetTrain<float> net(models::AdfConfig::from_json(f.midhmi()["networks"]["adf"]), 7);
+  read_tensors(f.file(), net.state_dict());
   net.set_training(true);
   const auto& es = f.shape("input.emg");
   const BatchLayout l = net.layout(int(es[0]), int(es[2]));

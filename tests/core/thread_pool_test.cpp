@@ -6,17 +6,17 @@
 #include <set>
 #include <thread>
 
-#include "midhmi/nn/train/thread_pool.hpp"
+#include "midhmi/core/thread_pool.hpp"
 
-namespace midhmi::nn::train {
+namespace midhmi {
 namespace {
 
 TEST(ThreadPool, StaticPartsCoverTheRangeInOrder) {
   for (int parts : {1, 2, 3, 7})
-    for (Eigen::Index n : {0, 1, 5, 100, 101}) {
-      Eigen::Index next = 10;
+    for (std::ptrdiff_t n : {0, 1, 5, 100, 101}) {
+      std::ptrdiff_t next = 10;
       for (int p = 0; p < parts; ++p) {
-        const Range r = part_of(10, 10 + n, parts, p);
+        const IndexRange r = part_of(10, 10 + n, parts, p);
         EXPECT_EQ(r.begin, next);
         EXPECT_GE(r.size(), n / parts);
         EXPECT_LE(r.size(), n / parts + 1);
@@ -52,8 +52,8 @@ TEST(ThreadPool, ParallelForCutsByTheMinimumPart) {
   EXPECT_EQ(pool.parts_for(512, 256), 2);
   EXPECT_EQ(pool.parts_for(100000, 256), 2);  // never more parts than threads
   std::vector<long> sums(2, 0);
-  pool.parallel_for(0, 1000, 10, [&](int p, Range r) {
-    for (Eigen::Index i = r.begin; i < r.end; ++i) sums[std::size_t(p)] += i;
+  pool.parallel_for(0, 1000, 10, [&](int p, IndexRange r) {
+    for (std::ptrdiff_t i = r.begin; i < r.end; ++i) sums[std::size_t(p)] += i;
   });
   EXPECT_EQ(sums[0] + sums[1], 999 * 1000 / 2);
   EXPECT_EQ(sums[0], 499 * 500 / 2);  // part 0 is [0, 500)
@@ -73,4 +73,4 @@ TEST(ThreadPool, AnErrorInAPartReachesTheCaller) {
 }
 
 }  // namespace
-}  // namespace midhmi::nn::train
+}  // namespace midhmi
