@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
-#include <random>
 #include <utility>
 
 #include "midhmi/core/error.hpp"
-#include "seeded_random.hpp"
+#include "midhmi/core/random.hpp"
 
 namespace midhmi::signal {
 namespace {
@@ -103,7 +102,7 @@ void DecisionTree::fit_rows(const Eigen::MatrixXd& X, const std::vector<int>& y,
 
   const int d = int(X.cols());
   const int max_features = p_.max_features ? std::min(*p_.max_features, d) : d;
-  std::mt19937_64 rng(p_.seed);
+  Rng rng(p_.seed);
   std::vector<int> feature_order(static_cast<std::size_t>(d));
   std::iota(feature_order.begin(), feature_order.end(), 0);
   SplitSearch search(X, y, n_classes, p_.min_samples_leaf);
@@ -135,7 +134,7 @@ void DecisionTree::fit_rows(const Eigen::MatrixXd& X, const std::vector<int>& y,
     if (pure || (p_.max_depth && depth >= *p_.max_depth) ||
         task.rows.size() < 2 * std::size_t(p_.min_samples_leaf))
       continue;
-    if (max_features < d) detail::shuffle(feature_order, rng);
+    if (max_features < d) shuffle(feature_order, rng);
     const Split split = search.best(task.rows, feature_order, max_features);
     if (split.feature < 0) continue;
 

@@ -2,10 +2,9 @@
 
 #include <cmath>
 #include <numeric>
-#include <random>
 
 #include "midhmi/core/error.hpp"
-#include "seeded_random.hpp"
+#include "midhmi/core/random.hpp"
 
 namespace midhmi::signal {
 namespace {
@@ -36,12 +35,12 @@ void RandomForest::fit(const Eigen::MatrixXd& X, const std::vector<int>& y, int 
   trees.reserve(std::size_t(p_.n_trees));
   std::vector<int> rows(static_cast<std::size_t>(n));
   for (int t = 0; t < p_.n_trees; ++t) {
-    std::mt19937_64 rng(detail::mix_seed(p_.seed ^ detail::mix_seed(std::uint64_t(t))));
+    Rng rng(mix_seed(p_.seed ^ mix_seed(std::uint64_t(t))));
     if (p_.bootstrap)
-      for (auto& r : rows) r = int(detail::uniform_below(rng, std::uint64_t(n)));
+      for (auto& r : rows) r = int(rng.below(std::uint64_t(n)));
     else
       std::iota(rows.begin(), rows.end(), 0);
-    DecisionTree tree(tree_params(p_, max_features, rng()));
+    DecisionTree tree(tree_params(p_, max_features, rng.next()));
     tree.fit_rows(X, y, n_classes, rows);
     trees.push_back(std::move(tree));
   }

@@ -6,11 +6,9 @@
 // (soft voting); predict its argmax, lower class index on ties.
 //
 // Seeded and single-threaded: tree t's bootstrap and feature orders come
-// from a generator seeded with a mix of (seed, t), and every draw goes
-// through integer arithmetic on std::mt19937_64's output (whose sequence
-// the C++ standard fixes), so the same seed gives the same forest, bit for
-// bit, and the draws do not depend on the standard library (its
-// distributions and std::shuffle are implementation-defined).
+// from the library's seeded stream (core/random.hpp) seeded with a mix of
+// (seed, t), through integer arithmetic only, so the same seed gives the
+// same forest, bit for bit, with any compiler and standard library.
 #include <cstdint>
 #include <optional>
 #include <vector>
