@@ -29,31 +29,31 @@ const std::vector<Muscle>& forearm_muscles() {
   return m;
 }
 
-Subject draw_subject(int id, std::mt19937_64& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
+Subject draw_subject(int id, Rng& rng) {
+  auto n = [&] { return rng.normal(); };
+  auto u = [&] { return rng.uniform(); };
   Subject s;
   s.id = id;
-  s.circumference_mm = 230.0 + 50.0 * u(rng);
-  s.force_gain = 0.8 + 0.4 * u(rng);
+  s.circumference_mm = 230.0 + 50.0 * u();
+  s.force_gain = 0.8 + 0.4 * u();
   s.muscles = forearm_muscles();
   for (auto& m : s.muscles) {
-    m.angle_deg += 8.0 * n(rng);
-    m.z_mm += 5.0 * n(rng);
-    m.depth_mm *= 0.8 + 0.4 * u(rng);
-    m.width_mm *= 0.8 + 0.4 * u(rng);
-    m.amplitude_uv *= 0.7 + 0.6 * u(rng);
+    m.angle_deg += 8.0 * n();
+    m.z_mm += 5.0 * n();
+    m.depth_mm *= 0.8 + 0.4 * u();
+    m.width_mm *= 0.8 + 0.4 * u();
+    m.amplitude_uv *= 0.7 + 0.6 * u();
   }
   return s;
 }
 
-Donning draw_donning(const DeviceProfile& device, std::mt19937_64& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
+Donning draw_donning(const DeviceProfile& device, Rng& rng) {
+  auto n = [&] { return rng.normal(); };
   Donning d;
-  d.rotation_deg = 5.0 * n(rng);
-  d.shift_mm = 3.0 * n(rng);
+  d.rotation_deg = 5.0 * n();
+  d.shift_mm = 3.0 * n();
   d.electrode_gain.resize(device.channels());
-  for (int c = 0; c < device.channels(); ++c) d.electrode_gain[c] = std::max(0.5, 1.0 + 0.08 * n(rng));
+  for (int c = 0; c < device.channels(); ++c) d.electrode_gain[c] = std::max(0.5, 1.0 + 0.08 * n());
   return d;
 }
 

@@ -22,14 +22,14 @@ const Eigen::Vector3d kHome(0.35, 0.0, 1.0);
 
 }  // namespace
 
-SessionPlan::SessionPlan(const PlanOptions& o, int grasps, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::uniform_real_distribution<double> level(0.35, 1.0);
+SessionPlan::SessionPlan(const PlanOptions& o, int grasps, Rng& rng) {
+  auto u = [&] { return rng.uniform(-1.0, 1.0); };
+  auto level = [&] { return rng.uniform(0.35, 1.0); };
   arm_ = Keyframes(vec({kHome.x(), kHome.y(), kHome.z(), 0, 0, 0}));
   std::vector<int> order;
   for (int r = 0; r < o.repetitions; ++r)
     for (int g = 1; g <= grasps; ++g) order.push_back(g);
-  std::shuffle(order.begin(), order.end(), rng);
+  shuffle(order, rng);
 
   double t = 0;
   for (int g : order) {
@@ -37,19 +37,23 @@ SessionPlan::SessionPlan(const PlanOptions& o, int grasps, std::mt19937_64& rng)
     const double onset = t, release = t + o.grasp_s;
     trials_.push_back({g, onset, release});
     // Force: rise to a first level, wander between levels, fall at the release.
-    force_.move(onset, o.ramp_s, vec({level(rng)}));
-    for (double s = onset + o.ramp_s + 1.5; s + 1.5 < release - o.ramp_s; s += 2.0) force_.move(s, 1.0, vec({level(rng)}));
+    force_.move(onset, o.ramp_s, vec({level()}));
+    for (double s = onset + o.ramp_s + 1.5; s + 1.5 < release - o.ramp_s; s += 2.0) force_.move(s, 1.0, vec({level()}));
     force_.move(release - o.ramp_s, o.ramp_s, vec({0.0}));
     // Motion: alternate reaches and wrist turns, each followed by a still hold.
     bool reach = true;
     for (double s = onset + o.ramp_s; s + o.segment_s <= release - o.ramp_s; s += o.segment_s, reach = !reach) {
       if (reach || !o.free_wrist) {
-        const Eigen::Vector3d target = kHome + o.reach_m * Eigen::Vector3d(0.6 * u(rng), u(rng), 0.6 * u(rng));
-        const Eigen::Vector3d turn(0.15 * u(rng), 0.3 * u(rng), 0.5 * u(rng));  // the forearm follows the reach
+        // Drawn one by one: the order of a constructor's arguments is unspecified.
+        Eigen::Vector3d target, turn;
+        for (int i = 0; i < 3; ++i) target[i] = u();
+        for (int i = 0; i < 3; ++i) turn[i] = u();
+        target = kHome + o.reach_m * target.cwiseProduct(Eigen::Vector3d(0.6, 1.0, 0.6));
+        turn = turn.cwiseProduct(Eigen::Vector3d(0.15, 0.3, 0.5));  // the forearm follows the reach
         arm_.move(s, o.move_s, vec({target.x(), target.y(), target.z(), turn.x(), turn.y(), turn.z()}));
       } else {
-        wrist_.move(s, o.move_s, vec({o.max_pronation_deg * kDeg * u(rng), o.max_flexion_deg * kDeg * u(rng),
-                                      o.max_deviation_deg * kDeg * u(rng)}));
+        wrist_.move(s, o.move_s, vec({o.max_pronation_deg * kDeg * u(), o.max_flexion_deg * kDeg * u(),
+                                      o.max_deviation_deg * kDeg * u()}));
       }
     }
     // Back home and neutral during the release and the next rest.

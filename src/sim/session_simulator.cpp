@@ -15,14 +15,6 @@ namespace {
 using V3 = Eigen::Vector3d;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-// Independent streams of randomness from one seed (SplitMix64 mixing).
-std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t z = a + 0x9E3779B97F4A7C15ull * (b + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
 // Where the IMUs sit: the hand IMU on the back of the hand, the forearm IMU
 // on the armband near the elbow (forearm frame: x towards the hand, z dorsal).
 const V3 kHandImu(0.06, 0.0, 0.025);
@@ -76,13 +68,10 @@ double unit_variance_scale(const signal::Sos& sos) {
   return 1.0 / std::sqrt(energy);
 }
 
-double noise(std::mt19937_64& rng, double std) {
-  std::normal_distribution<double> n(0.0, std);
-  return std > 0 ? n(rng) : 0.0;
-}
+double noise(Rng& rng, double std) { return rng.normal(0.0, std); }
 
 // Three draws in a fixed order (argument evaluation order is unspecified).
-V3 noise3(std::mt19937_64& rng, double std) {
+V3 noise3(Rng& rng, double std) {
   V3 v;
   for (int i = 0; i < 3; ++i) v[i] = noise(rng, std);
   return v;
@@ -98,13 +87,13 @@ std::string subject_name(int id) {
 std::string session_name(int session) { return "session" + std::to_string(session); }
 
 Subject study_subject(std::uint64_t seed, int id) {
-  std::mt19937_64 rng(mix(seed, 1000 + std::uint64_t(id)));
+  Rng rng(mix_seed(seed, 1000 + std::uint64_t(id)));
   return draw_subject(id, rng);
 }
 
 io::Recording simulate_session(const SimulationOptions& o, const Subject& subject, int session) {
   const DeviceProfile& dev = o.device;
-  std::mt19937_64 rng(mix(mix(o.seed, std::uint64_t(subject.id)), std::uint64_t(session)));
+  Rng rng(mix_seed(mix_seed(o.seed, std::uint64_t(subject.id)), std::uint64_t(session)));
   const Donning donning = draw_donning(dev, rng);
   const auto& gs = gestures();
   const SessionPlan plan(o.plan, int(gs.size()) - 1, rng);
@@ -113,9 +102,9 @@ io::Recording simulate_session(const SimulationOptions& o, const Subject& subjec
 
   // The IMUs' shared world frame: turned about the vertical and slightly
   // tilted from the motion-capture world (q_offset = world_q_imuworld).
-  std::uniform_real_distribution<double> yaw(-3.0, 3.0);
+  const double yaw = rng.uniform(-3.0, 3.0);
   const Quatd world_q_imuworld =
-      Quatd::from_axis_angle(V3::UnitZ(), yaw(rng)) * so3::exp(V3(noise3(rng, 0.5 * kDeg).cwiseProduct(V3(1, 1, 0))));
+      Quatd::from_axis_angle(V3::UnitZ(), yaw) * so3::exp(V3(noise3(rng, 0.5 * kDeg).cwiseProduct(V3(1, 1, 0))));
   auto imu_model = [&](unsigned stream) {
     ImuModelParams p;
     p.acc_noise_std = o.acc_noise_std;
@@ -124,7 +113,7 @@ io::Recording simulate_session(const SimulationOptions& o, const Subject& subjec
     p.gyro_bias = noise3(rng, o.gyro_bias_std);
     p.quat_noise_std = o.quat_noise_deg * kDeg;
     p.imuworld_q_world = world_q_imuworld.inverse();
-    return ImuModel(p, unsigned(mix(rng(), stream)));
+    return ImuModel(p, mix_seed(rng.next(), stream));
   };
   ImuModel hand_imu = imu_model(1), forearm_imu = imu_model(2);
 
@@ -252,7 +241,6 @@ io::Recording simulate_session(const SimulationOptions& o, const Subject& subjec
   emg.data.resize(Eigen::Index(n_emg), dev.channels());
   Eigen::MatrixXd gains;
   Eigen::VectorXd activation(n_muscles), drift = Eigen::VectorXd::Zero(n_muscles), s(n_muscles), x(dev.channels());
-  std::normal_distribution<double> white(0.0, 1.0);
   const double drift_step = 1.0 / (fs * 2.0);  // Ornstein-Uhlenbeck with a 2 s time constant
   double gains_at = -1;
   for (std::size_t k = 0; k < n_emg; ++k) {
@@ -265,7 +253,7 @@ io::Recording simulate_session(const SimulationOptions& o, const Subject& subjec
     const int g = plan.gesture_at(t);
     const double fraction = g ? plan.force_fraction(t) : 0.0;
     for (int m = 0; m < n_muscles; ++m) {
-      drift[m] += -drift[m] * drift_step + 0.1 * std::sqrt(2 * drift_step) * white(rng);
+      drift[m] += -drift[m] * drift_step + 0.1 * std::sqrt(2 * drift_step) * rng.normal();
       const Muscle& mu = muscles[std::size_t(m)];
       double a = o.tone + gs[std::size_t(g)].synergy[m] * fraction * subject.force_gain;
       if (mu.wrist_muscle) {
@@ -275,11 +263,11 @@ io::Recording simulate_session(const SimulationOptions& o, const Subject& subjec
         if (mu.name.find("pronator") != std::string::npos) a += 0.2 * std::abs(w.pronation) / (45 * kDeg);
       }
       activation[m] = std::max(0.0, a * (1.0 + drift[m]));
-      s[m] = mu.amplitude_uv * activation[m] * sources[std::size_t(m)].next(white(rng));
+      s[m] = mu.amplitude_uv * activation[m] * sources[std::size_t(m)].next(rng.normal());
     }
     x.noalias() = gains * s;
     for (int c = 0; c < dev.channels(); ++c) {
-      double v = x[c] + dev.emg_noise_uv * white(rng);
+      double v = x[c] + dev.emg_noise_uv * rng.normal();
       if (dev.int8_units) v = std::clamp(std::round(v * dev.units_per_uv), -128.0, 127.0);
       emg.data(Eigen::Index(k), c) = float(v);
     }

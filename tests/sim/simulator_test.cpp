@@ -133,7 +133,7 @@ TEST(Simulator, ForceAndEmgFollowTheGrasps) {
 
 TEST(Simulator, WristRotationMovesTheMusclesUnderTheElectrodes) {
   const DeviceProfile dev = midhmi_profile();
-  std::mt19937_64 rng(3);
+  Rng rng(3);
   const Subject s = draw_subject(1, rng);
   const Donning d = draw_donning(dev, rng);
   const Eigen::MatrixXd neutral = electrode_gains(dev, s, d, 0.0), pronated = electrode_gains(dev, s, d, 45 * M_PI / 180);

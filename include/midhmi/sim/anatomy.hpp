@@ -3,10 +3,10 @@
 // how strongly each electrode sees each of them. A subject is one draw of
 // this anatomy; a session adds how the armband was put on.
 #include <Eigen/Core>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "midhmi/core/random.hpp"
 #include "midhmi/sim/profiles.hpp"
 
 namespace midhmi::sim {
@@ -42,8 +42,8 @@ struct Donning {
   Eigen::VectorXd electrode_gain;     ///< per channel (skin contact, drift)
 };
 
-Subject draw_subject(int id, std::mt19937_64& rng);
-Donning draw_donning(const DeviceProfile& device, std::mt19937_64& rng);
+Subject draw_subject(int id, Rng& rng);
+Donning draw_donning(const DeviceProfile& device, Rng& rng);
 
 /// Gains electrode x muscle for a forearm rotation (pronation positive):
 /// the muscles turn under the skin by part of the rotation, which is what

@@ -3,8 +3,9 @@
 // body report, with white noise and constant biases, and the on-board
 // orientation an IMU with fusion would report in its own world frame.
 #include <Eigen/Core>
-#include <random>
+#include <cstdint>
 
+#include "midhmi/core/random.hpp"
 #include "midhmi/geometry/quaternion.hpp"
 #include "midhmi/sim/kinematics.hpp"
 
@@ -29,7 +30,7 @@ struct ImuModelParams {
 
 class ImuModel {
  public:
-  ImuModel(const ImuModelParams& p, unsigned seed) : p_(p), rng_(seed) {}
+  ImuModel(const ImuModelParams& p, std::uint64_t seed) : p_(p), rng_(seed) {}
 
   ImuReading read(const KinematicState& k) {
     ImuReading r;
@@ -44,14 +45,13 @@ class ImuModel {
  private:
   Eigen::Vector3d noise(double std) {
     if (std <= 0.0) return Eigen::Vector3d::Zero();
-    std::normal_distribution<double> n(0.0, std);
     Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i) v[i] = n(rng_);  // in a fixed order, unlike constructor arguments
+    for (int i = 0; i < 3; ++i) v[i] = rng_.normal(0.0, std);  // in a fixed order, unlike constructor arguments
     return v;
   }
 
   ImuModelParams p_;
-  std::mt19937 rng_;
+  Rng rng_;
 };
 
 }  // namespace midhmi::sim

@@ -5,9 +5,9 @@
 // supination, flexion and extension), with genuinely still holds in
 // between. Everything here is ground truth.
 #include <Eigen/Core>
-#include <random>
 #include <vector>
 
+#include "midhmi/core/random.hpp"
 #include "midhmi/geometry/quaternion.hpp"
 #include "midhmi/sim/keyframes.hpp"
 
@@ -34,7 +34,7 @@ struct WristAngles {
 
 class SessionPlan {
  public:
-  SessionPlan(const PlanOptions& options, int grasps, std::mt19937_64& rng);
+  SessionPlan(const PlanOptions& options, int grasps, Rng& rng);
 
   double duration() const noexcept { return duration_; }
   /// Gesture index (0 rest, 1..grasps), and the intervals [onset, release).
