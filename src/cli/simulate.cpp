@@ -1,6 +1,7 @@
 // midhmi simulate: synthetic sessions with ground truth (docs/simulator.md).
 #include <filesystem>
 #include <iostream>
+#include <string>
 
 #include "args.hpp"
 #include "commands.hpp"
@@ -24,10 +25,22 @@ int run_simulate(int argc, char** argv) {
       .option("rest-s", "SECONDS", "rest before each grasp", "3")
       .option("repetitions", "N", "how often each grasp appears per session", "1")
       .flag("fixed-wrist", "keep the wrist neutral (no pronation or flexion while grasping)")
+      .option("emg-dc-offset-mv", "MIN,MAX", "add a DC offset to each sEMG channel, drawn per session in [MIN, MAX] mV")
       .flag("quiet", "no progress line per session");
   if (!args.parse(argc, argv, std::cout)) return 0;
   sim::SimulationOptions o = simulation_options(args);
   o.plan.free_wrist = !args.has("fixed-wrist");
+  if (args.has("emg-dc-offset-mv")) {
+    const auto range = args.get_list("emg-dc-offset-mv");
+    if (range.size() != 2) throw UsageError("--emg-dc-offset-mv takes MIN,MAX in millivolts");
+    try {
+      o.emg_dc_offset_min_uv = 1000.0 * std::stod(range[0]);
+      o.emg_dc_offset_max_uv = 1000.0 * std::stod(range[1]);
+    } catch (const std::exception&) {
+      throw UsageError("--emg-dc-offset-mv: '" + args.get("emg-dc-offset-mv") + "' is not two numbers");
+    }
+    if (!(o.emg_dc_offset_min_uv <= o.emg_dc_offset_max_uv)) throw UsageError("--emg-dc-offset-mv: MIN must not exceed MAX");
+  }
   const long subjects = args.get_int("subjects"), sessions = args.get_int("sessions"), first = args.get_int("first-subject");
   if (subjects < 1 || sessions < 1) throw UsageError("--subjects and --sessions must be at least 1");
   const std::filesystem::path out = args.get("out");

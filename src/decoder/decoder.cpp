@@ -364,6 +364,7 @@ void Decoder::push_emg(double t, std::span<const float> x) noexcept {
   const std::size_t s = d.slot(d.pushed);
   if (d.filtering) {
     for (int c = 0; c < d.channels; ++c) d.filter_in[c] = x[std::size_t(c)];
+    if (d.pushed == 0) d.filter.start_steady(d.filter_in);  // as training's align_session: no ring from a DC offset
     d.filter.process(d.filter_in);
     for (int c = 0; c < d.channels; ++c) d.emg_ring(c, Eigen::Index(s)) = float(d.filter_in[c]);
   } else {

@@ -36,7 +36,9 @@ AlignedSession align_session(const io::Recording& r, const AlignOptions& o, cons
   const std::size_t n = s.t.size();
   s.valid.assign(n, 1);
 
-  // sEMG, filtered causally from a zero state.
+  // sEMG, filtered causally, the filters started in the steady state of the
+  // first sample (an electrode's DC offset would otherwise ring through the
+  // band-pass at the offset's amplitude).
   s.emg = emg.data;
   if (!o.preprocessing.empty()) {
     if (std::abs(o.preprocessing.rate_hz() - emg.rate_hz) > 1e-6 * emg.rate_hz)
@@ -46,6 +48,7 @@ AlignedSession align_session(const io::Recording& r, const AlignOptions& o, cons
     Eigen::VectorXd x(emg.channels());
     for (std::size_t k = 0; k < n; ++k) {
       x = emg.data.row(Eigen::Index(k)).cast<double>().transpose();
+      if (k == 0) filter.start_steady(x);
       filter.process(x);
       s.emg.row(Eigen::Index(k)) = x.cast<float>().transpose();
     }

@@ -1,5 +1,8 @@
 #include "midhmi/signal/preprocessing.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "midhmi/core/error.hpp"
 #include "midhmi/signal/filter_design.hpp"
 
@@ -82,6 +85,27 @@ Preprocessing Preprocessing::from_json(const json& j) {
     filters.push_back(s);
   }
   return Preprocessing(rate, filters);
+}
+
+int Preprocessing::settling_samples(double tolerance) const {
+  if (filters_.empty()) return 0;
+  // The impulse response over up to 30 s; the last sample above the
+  // tolerance ends the settling.
+  SosFilter<double> f(sos_, 1);
+  const int n = int(std::min(30.0 * rate_hz_, 1e7));
+  Eigen::Matrix<double, 1, 1> x;
+  std::vector<double> h(std::size_t(std::max(n, 1)));
+  double peak = 0;
+  for (int k = 0; k < n; ++k) {
+    x[0] = k == 0 ? 1.0 : 0.0;
+    f.process(x);
+    h[std::size_t(k)] = std::abs(x[0]);
+    peak = std::max(peak, h[std::size_t(k)]);
+  }
+  int last = 0;
+  for (int k = 0; k < n; ++k)
+    if (h[std::size_t(k)] > tolerance * peak) last = k;
+  return last + 1;
 }
 
 json Preprocessing::to_json() const {

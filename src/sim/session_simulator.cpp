@@ -93,7 +93,8 @@ Subject study_subject(std::uint64_t seed, int id) {
 
 io::Recording simulate_session(const SimulationOptions& o, const Subject& subject, int session) {
   const DeviceProfile& dev = o.device;
-  Rng rng(mix_seed(mix_seed(o.seed, std::uint64_t(subject.id)), std::uint64_t(session)));
+  const std::uint64_t session_seed = mix_seed(mix_seed(o.seed, std::uint64_t(subject.id)), std::uint64_t(session));
+  Rng rng(session_seed);
   const Donning donning = draw_donning(dev, rng);
   const auto& gs = gestures();
   const SessionPlan plan(o.plan, int(gs.size()) - 1, rng);
@@ -239,6 +240,11 @@ io::Recording simulate_session(const SimulationOptions& o, const Subject& subjec
   emg.pitch_mm = dev.ring_pitch_mm;
   emg.t.resize(n_emg);
   emg.data.resize(Eigen::Index(n_emg), dev.channels());
+  Eigen::VectorXd dc_offset = Eigen::VectorXd::Zero(dev.channels());
+  if (o.emg_dc_offset_min_uv != 0.0 || o.emg_dc_offset_max_uv != 0.0) {
+    Rng dc(mix_seed(session_seed, 0xDC));
+    for (int c = 0; c < dev.channels(); ++c) dc_offset[c] = dc.uniform(o.emg_dc_offset_min_uv, o.emg_dc_offset_max_uv);
+  }
   Eigen::MatrixXd gains;
   Eigen::VectorXd activation(n_muscles), drift = Eigen::VectorXd::Zero(n_muscles), s(n_muscles), x(dev.channels());
   const double drift_step = 1.0 / (fs * 2.0);  // Ornstein-Uhlenbeck with a 2 s time constant
@@ -267,7 +273,7 @@ io::Recording simulate_session(const SimulationOptions& o, const Subject& subjec
     }
     x.noalias() = gains * s;
     for (int c = 0; c < dev.channels(); ++c) {
-      double v = x[c] + dev.emg_noise_uv * rng.normal();
+      double v = x[c] + dev.emg_noise_uv * rng.normal() + dc_offset[c];
       if (dev.int8_units) v = std::clamp(std::round(v * dev.units_per_uv), -128.0, 127.0);
       emg.data(Eigen::Index(k), c) = float(v);
     }

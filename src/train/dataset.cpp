@@ -13,6 +13,7 @@ std::vector<SessionData> align_split(const std::vector<const io::Recording*>& re
   for (const io::Recording* r : recs) {
     SessionData d;
     d.source = next_source < sources.size() ? sources[next_source] : r->subject + "/" + r->session;
+    if (r->emg) d.layout = r->emg->layout;
     ++next_source;
     d.aligned = std::make_shared<const signal::AlignedSession>(signal::align_session(*r, o.align, d.source));
     out.push_back(std::move(d));
@@ -56,7 +57,7 @@ Dataset build_dataset(const std::vector<const io::Recording*>& train, const std:
   if (d.validation.empty() && validation_tail > 0) {
     if (!(validation_tail < 1)) throw ConfigError("the validation tail must be a fraction below 1");
     for (auto& s : d.train) {
-      SessionData tail{s.source + " (tails)", s.aligned, {}};
+      SessionData tail{s.source + " (tails)", s.layout, s.aligned, {}};
       std::vector<signal::Window> head;
       // Runs of windows of one label, consecutive in time: each gives the
       // last fraction of its windows to validation, and keeps for training
@@ -81,7 +82,9 @@ Dataset build_dataset(const std::vector<const io::Recording*>& train, const std:
   }
   std::vector<const signal::AlignedSession*> fit_on;
   for (const auto& s : d.train) fit_on.push_back(s.aligned.get());
-  d.range = signal::fit_emg_range(fit_on);
+  signal::EmgRangeOptions range = o.range;
+  range.skip_samples = std::size_t(o.align.preprocessing.settling_samples());
+  d.range = signal::fit_emg_range(fit_on, range);
   if (all_windows(d.train).empty()) throw InputError("the training recordings hold no complete labelled window");
   return d;
 }

@@ -79,6 +79,66 @@ TEST(SosFilter, SampleBySampleFilteringMatchesTheResponseOnSines) {
   }
 }
 
+TEST(SosFilter, StartedInTheSteadyStateAConstantPassesWithTheDcGainFromTheFirstSample) {
+  // scipy.signal.sosfilt_zi's property: started with start_steady(x0), a
+  // constant input x0 gives the constant output H(1) x0 at every sample.
+  const double fs = 1000;
+  for (const Sos& sos : {butterworth_bandpass(4, 20, 450, fs), butterworth_highpass(2, 20, fs), butterworth_lowpass(4, 100, fs),
+                         notch(50, 30, fs), Preprocessing::standard(fs).sos()}) {
+    const double dc = sos.gain(0.0, fs);
+    SosFilter<double> filter(sos, 2);
+    Eigen::Vector2d x0(-55000.0, 3.5);
+    filter.start_steady(x0);
+    for (int k = 0; k < 3000; ++k) {
+      Eigen::Vector2d x = x0;
+      filter.process(x);
+      ASSERT_NEAR(x[0], dc * x0[0], 1e-9 * 55000.0) << "sample " << k;
+      ASSERT_NEAR(x[1], dc * x0[1], 1e-9 * 55000.0) << "sample " << k;
+    }
+  }
+}
+
+TEST(SosFilter, FromTheSteadyStateASignalOnAnOffsetIsTheOffsetsResponsePlusTheSignals) {
+  // Linearity: y(offset + s) from the steady state of the offset equals
+  // H(1) offset + y(s) from rest, so only the signal rings, never the offset.
+  const double fs = 1000;
+  const Sos sos = Preprocessing::standard(fs).sos();
+  SosFilter<double> steady(sos, 1), rest(sos, 1), naive(sos, 1);
+  const double offset = -60000.0;
+  Eigen::Matrix<double, 1, 1> first(offset);
+  steady.start_steady(first);
+  double worst = 0, naive_peak = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double s = k == 0 ? 0.0 : 40.0 * std::sin(0.3 * k) + 10.0 * std::cos(0.07 * k);
+    Eigen::Matrix<double, 1, 1> a(offset + s), b(s), c(offset + s);
+    steady.process(a);
+    rest.process(b);
+    naive.process(c);
+    worst = std::max(worst, std::abs(a[0] - b[0]));  // the band-pass's DC gain is 0
+    naive_peak = std::max(naive_peak, std::abs(c[0]));
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(naive_peak, 10000.0);  // from rest, the offset rings at its own amplitude
+}
+
+TEST(Preprocessing, SettlingSamplesAreWhereTheImpulseResponseHasDecayed) {
+  EXPECT_EQ(Preprocessing().settling_samples(), 0);
+  const Preprocessing p = Preprocessing::standard(1000.0);
+  const int n = p.settling_samples(1e-3);
+  SosFilter<double> f(p.sos(), 1);
+  double peak = 0, after = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Eigen::Matrix<double, 1, 1> x(k == 0 ? 1.0 : 0.0);
+    f.process(x);
+    peak = std::max(peak, std::abs(x[0]));
+    if (k >= n) after = std::max(after, std::abs(x[0]));
+  }
+  EXPECT_LE(after, 1e-3 * peak);
+  EXPECT_GT(n, 300);    // the 50 Hz notch (Q 30) rings for about half a second ...
+  EXPECT_LT(n, 2000);   // ... not for seconds
+  EXPECT_LT(p.settling_samples(1e-2), n);
+}
+
 TEST(Preprocessing, JsonRoundTripAndTheStandardChain) {
   const auto p = Preprocessing::standard(2000, 50);
   ASSERT_EQ(p.filters().size(), 2u);

@@ -197,5 +197,36 @@ TEST(EmgRange, FitsOnValidSamplesOnly) {
   EXPECT_EQ(r.max[1], 6.0);  // a constant channel gets a unit range
 }
 
+TEST(EmgRange, PercentilesAreNotSetByOneArtefact) {
+  // 0 .. 999 on channel 0, and one artefact of 1e6 on channel 1's zeros.
+  AlignedSession a = hand_made(1000);
+  for (int k = 0; k < 1000; ++k) a.emg.row(k) << float(k), k == 500 ? 1e6f : float(k % 10);
+  EmgRangeOptions o;
+  o.low_quantile = 0.01;
+  o.high_quantile = 0.99;
+  const auto r = fit_emg_range({&a}, o);
+  // Linear between closest ranks (core/statistics.hpp): 0.01 x 999 = 9.99.
+  EXPECT_NEAR(r.min[0], 9.99, 1e-9);
+  EXPECT_NEAR(r.max[0], 989.01, 1e-9);
+  EXPECT_EQ(r.min[1], 0.0);
+  EXPECT_EQ(r.max[1], 9.0);
+  EXPECT_EQ(fit_emg_range({&a}).max[1], 1e6);  // the plain maximum is the artefact
+  o.low_quantile = 0.5;
+  o.high_quantile = 0.5;
+  EXPECT_THROW(fit_emg_range({&a}, o), ConfigError);
+}
+
+TEST(EmgRange, TheFiltersSettlingIsLeftOut) {
+  AlignedSession a = hand_made(100);
+  for (int k = 0; k < 100; ++k) a.emg.row(k) << (k < 10 ? -1000.0f : float(k)), 1.0f;
+  EmgRangeOptions o;
+  o.skip_samples = 10;
+  const auto r = fit_emg_range({&a}, o);
+  EXPECT_EQ(r.min[0], 10.0);
+  EXPECT_EQ(r.max[0], 99.0);
+  o.skip_samples = 1000;  // at most half of a session is skipped
+  EXPECT_EQ(fit_emg_range({&a}, o).min[0], 50.0);
+}
+
 }  // namespace
 }  // namespace midhmi::signal

@@ -2,8 +2,8 @@
 // A session on the sEMG clock: what the networks read, sample by sample.
 // Every other stream is resampled to the sEMG timestamps (quaternions by
 // slerp, force linearly); the sEMG is filtered by the model's preprocessing
-// (causal, from a zero state at the session start, as the live decoder
-// does); the wrist quaternion is formed per sample with the geometry
+// (causal, started in the steady state of the session's first sample, as
+// the live decoder does); the wrist quaternion is formed per sample with the geometry
 // module's functions and made sign-canonical.
 #include <optional>
 #include <string>

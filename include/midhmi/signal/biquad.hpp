@@ -50,6 +50,31 @@ class SosFilter {
     s2_.setZero();
   }
 
+  /// Starts every channel in the steady state of a constant input equal
+  /// to `x` (scipy.signal.sosfilt_zi times the first sample): a constant
+  /// then passes with the cascade's DC gain from the first sample on, so
+  /// an electrode's DC offset at the start of a session makes no ring. Call
+  /// it with the first sample, before process().
+  template <class Derived>
+  void start_steady(const Eigen::MatrixBase<Derived>& x) noexcept {
+    for (Eigen::Index c = 0; c < x.size(); ++c) {
+      double u = double(x[c]);  // the section's constant input
+      for (std::size_t k = 0; k < sos_.sections.size(); ++k) {
+        const Biquad& q = sos_.sections[k];
+        const double den = 1.0 + q.a1 + q.a2;
+        if (den == 0.0) {  // a pole at z = 1 has no steady state: this section starts at rest
+          s1_(c, Eigen::Index(k)) = s2_(c, Eigen::Index(k)) = T(0);
+          continue;
+        }
+        const double y = (q.b0 + q.b1 + q.b2) / den * u;
+        // Direct form II transposed held at u: out = b0 u + s1 = y, the states unchanged.
+        s2_(c, Eigen::Index(k)) = T(q.b2 * u - q.a2 * y);
+        s1_(c, Eigen::Index(k)) = T((q.b1 + q.b2) * u - (q.a1 + q.a2) * y);
+        u = y;
+      }
+    }
+  }
+
   /// Filters one sample of every channel in place.
   template <class Derived>
   void process(Eigen::MatrixBase<Derived>& x) noexcept {

@@ -44,8 +44,14 @@ class Preprocessing {
   const std::vector<FilterSpec>& filters() const noexcept { return filters_; }
   /// The whole chain as one cascade.
   const Sos& sos() const noexcept { return sos_; }
-  /// A fresh (zero-state) filter for `channels` channels.
+  /// A fresh (zero-state) filter for `channels` channels; start it with
+  /// start_steady(first sample) as align_session and the Decoder do.
   SosFilter<double> make_filter(int channels) const { return SosFilter<double>(sos_, channels); }
+  /// Samples until the chain's impulse response has decayed below
+  /// `tolerance` of its peak for good: how long the filters take to settle
+  /// from their start (0 without filters). The normalisation statistics
+  /// leave these samples of each session out.
+  int settling_samples(double tolerance = 1e-3) const;
 
  private:
   double rate_hz_ = 0.0;

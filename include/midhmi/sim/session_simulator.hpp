@@ -32,6 +32,11 @@ struct SimulationOptions {
   double mocap_angle_noise_deg = 0.2;
   double force_noise_n = 0.1;
   double tone = 0.02;              ///< resting muscle activation
+  // Electrode DC offsets, as many monopolar HD-sEMG amplifiers deliver:
+  // each channel's offset drawn per session uniformly in [min, max] (uV),
+  // from a stream of its own, so that the rest of the session is the same
+  // with or without them. 0, 0: none.
+  double emg_dc_offset_min_uv = 0.0, emg_dc_offset_max_uv = 0.0;
 };
 
 /// One session of one subject. Deterministic in (options.seed, subject.id, session).

@@ -18,10 +18,12 @@ struct DatasetOptions {
   signal::AlignOptions align;             ///< preprocessing, wrist form, gaps; need_wrist / need_force
   signal::WindowTiming timing;            ///< 75 ms / 37.5 ms
   bool exclude_straddling = true;         ///< leave out windows across a label change (training labels stay clean)
+  signal::EmgRangeOptions range;          ///< min/max or percentiles; the filters' settling is always left out
 };
 
 struct SessionData {
   std::string source;
+  std::string layout;                     ///< the recording's electrode layout ("1x8", "4x16"; empty: unknown)
   std::shared_ptr<const signal::AlignedSession> aligned;  ///< shared by a session's training and tail windows
   std::vector<signal::Window> windows;
 };
