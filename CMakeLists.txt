@@ -54,17 +54,15 @@ target_link_libraries(midhmi
 target_compile_options(midhmi PRIVATE ${MIDHMI_WARNINGS})
 if(MIDHMI_NATIVE)
   target_compile_options(midhmi PUBLIC -march=native)
-  # GCC 12's AVX-512 intrinsics raise false -Wmaybe-uninitialized warnings
-  # wherever Eigen uses them (GCC bug 105593, fixed in GCC 13), in our code
-  # and in every consumer's. AVX2 costs about 10 % on the networks
-  # (bench_nn_bench: ADF-Net 0.80 vs 0.73 ms), so GCC 12 stops there.
-  option(MIDHMI_GCC12_AVX512 "With GCC 12, use AVX-512 anyway (and silence its false -W(maybe-)uninitialized)" OFF)
+  # GCC 12's AVX-512 intrinsics raise false -Wmaybe-uninitialized and
+  # -Wuninitialized warnings wherever Eigen inlines them (GCC bug 105593,
+  # fixed in GCC 13). They are silenced where they arise, on the
+  # intrinsics' own lines, by reading the intrinsics first through
+  # core/gcc12_intrinsics.hpp (in this library and in every consumer),
+  # rather than giving up AVX-512, on which the networks train about 25 %
+  # faster (docs/performance.md).
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    if(MIDHMI_GCC12_AVX512)
-      target_compile_options(midhmi PUBLIC -Wno-maybe-uninitialized -Wno-uninitialized)
-    else()
-      target_compile_options(midhmi PUBLIC -mno-avx512f)
-    endif()
+    target_compile_options(midhmi PUBLIC "$<$<COMPILE_LANGUAGE:CXX>:SHELL:-include midhmi/core/gcc12_intrinsics.hpp>")
   endif()
 endif()
 set_target_properties(midhmi PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
