@@ -82,6 +82,28 @@ class TrainedModelInPyTorch(unittest.TestCase):
             self.assertEqual(meta["window"]["length"], 15)
             self.check_matches_infer(model, tmp)
 
+    def test_an_adapted_model_with_robust_normalisation_loads_strictly(self):
+        """--init, percentile normalisation and augmentation add metadata only: the tensors are the contract's."""
+        with tempfile.TemporaryDirectory() as tmp:
+            data = os.path.join(tmp, "sessions")
+            run("simulate", "--out", data, "--profile", "myo", "--subjects", "1", "--sessions", "3",
+                "--grasp-s", "2", "--rest-s", "1", "--seed", "5", "--quiet")
+            s = [os.path.join(data, "S01_session%d.h5" % k) for k in (1, 2, 3)]
+            parent = os.path.join(tmp, "parent.safetensors")
+            run("train", "--train", s[0], "--epochs", "1", "--force-epochs", "1", "--zupt-epochs", "1",
+                "--norm-percentiles", "0.5,99.5", "--augment-gain", "0.2", "--augment-electrode-shift", "0.5",
+                "--threads", "1", "--quiet", "--out", parent)
+            child = os.path.join(tmp, "child.safetensors")
+            run("train", "--init", parent, "--train", s[1], "--test", s[2], "--adapt", "slow", "--epochs", "1",
+                "--force-epochs", "1", "--zupt-epochs", "1", "--threads", "1", "--quiet", "--out", child)
+            for path in (parent, child):
+                modules, meta, _ = load_model_file(path)  # strict
+                self.assertIn("adf", modules)
+                self.assertEqual(meta["normalisation"]["emg"], "percentiles")
+            _, meta, _ = load_model_file(child)
+            self.assertEqual(meta["training"]["parent"]["file"], "parent.safetensors")
+            self.check_matches_infer(child, tmp)
+
     def test_the_default_models_load_strictly(self):
         found = [f for f in ("default-midhmi.safetensors", "default-myo.safetensors")
                  if os.path.exists(os.path.join(MODELS, f))]

@@ -14,6 +14,7 @@
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "input_files.hpp"
+#include "training_data.hpp"
 #include "trial_selection.hpp"
 #include "midhmi/core/error.hpp"
 #include "midhmi/io/recording_file.hpp"
@@ -23,19 +24,6 @@ namespace midhmi::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::vector<fs::path> expand(const std::vector<std::string>& items, const std::string& option) {
-  return expand_inputs(items, {".h5", ".hdf5"}, ".h5 recordings", option);
-}
-
-train::RecordingSet read_set(const std::vector<fs::path>& files) {
-  train::RecordingSet s;
-  for (const auto& f : files) {
-    s.recordings.push_back(io::read_recording(f));
-    s.sources.push_back(f.string());
-  }
-  return s;
-}
 
 train::RecordingSet take(train::RecordingSet& all, const std::vector<std::size_t>& idx) {
   train::RecordingSet s;
@@ -61,67 +49,6 @@ void print_progress(const train::EpochReport& r) {
                 r.network.c_str(), r.epoch, r.epochs, r.loss, r.metric.c_str(), r.train_metric, r.metric.c_str(), r.val_metric,
                 r.items_per_s, duration(r.eta_s).c_str(), r.best ? "  *" : "");
   std::cerr << buf;
-}
-
-void apply_optimiser(const Args& args, const std::string& epochs_option, train::OptimiserOptions& o) {
-  if (args.has(epochs_option)) o.epochs = int(args.get_int(epochs_option));
-  if (args.has("lr")) o.lr = args.get_double("lr");
-  if (args.has("patience")) o.patience = int(args.get_int("patience"));
-  if (o.epochs < 1) throw UsageError("--" + epochs_option + " must be at least 1");
-  if (!(o.lr > 0)) throw UsageError("--lr must be positive");
-}
-
-models::AdfFusion adf_fusion(const std::string& name) {
-  for (auto f : {models::AdfFusion::dual, models::AdfFusion::data, models::AdfFusion::feature, models::AdfFusion::emg_only})
-    if (models::to_string(f) == name) return f;
-  throw UsageError("unknown fusion '" + name + "'");
-}
-
-train::TrainConfig config_of(const Args& args) {
-  train::TrainConfig c;
-  c.fusion = adf_fusion(args.get_choice("fusion", {"dual", "data", "feature", "emg_only"}));
-  c.attention = !args.has("no-attention");
-  if (args.has("force-fusion")) c.force_fusion = args.get_choice("force-fusion", {"dual", "emg_only"}) == "dual" ? models::McfFusion::dual : models::McfFusion::emg_only;
-  c.hidden = int(args.get_int("hidden"));
-  c.kernel = int(args.get_int("kernel"));
-  c.fe_blocks = int(args.get_int("fe-blocks"));
-  if (c.kernel < 1 || c.kernel % 2 == 0) throw UsageError("--kernel must be odd and positive");
-  if (c.fe_blocks < 1) throw UsageError("--fe-blocks must be at least 1");
-  c.lstm_hidden = int(args.get_int("lstm-hidden"));
-  c.timing.length_s = args.get_double("window");
-  c.timing.step_s = args.get_double("step");
-  if (!(c.timing.length_s > 0) || !(c.timing.step_s > 0)) throw UsageError("--window and --step must be positive");
-  const std::string pre = args.get("preprocessing");
-  if (pre == "none") {
-    c.preprocessing = nlohmann::json::object();
-  } else if (pre != "auto") {
-    std::ifstream in(pre);
-    if (!in) throw InputError("--preprocessing " + pre + ": cannot open the file");
-    try {
-      c.preprocessing = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError("--preprocessing " + pre + ": not valid JSON: " + e.what());
-    }
-  }
-  c.mains_hz = args.get_double("mains");
-  c.wrist = parse_wrist_form(args.get_choice("wrist", {"relative", "paper"}));
-  c.q_offset = parse_quaternion(args.get("q-offset"), "--q-offset");
-  c.validation_tail = args.get_double("validation-tail");
-  if (!(c.validation_tail > 0 && c.validation_tail < 1)) throw UsageError("--validation-tail must lie in (0, 1)");
-  c.train_force = !args.has("no-force");
-  c.train_stationarity = !args.has("no-stationarity");
-  apply_optimiser(args, "epochs", c.adf.optimiser);
-  apply_optimiser(args, "force-epochs", c.mcf.optimiser);
-  apply_optimiser(args, "zupt-epochs", c.mlp.optimiser);
-  if (args.has("batch")) c.adf.optimiser.batch = int(args.get_int("batch"));
-  if (c.adf.optimiser.batch < 1) throw UsageError("--batch must be at least 1");
-  c.mcf.sequence = int(args.get_int("sequence"));
-  if (c.mcf.sequence < 1) throw UsageError("--sequence must be at least 1");
-  c.adf.dropout = args.get_double("dropout");
-  c.seed = std::uint64_t(args.get_int("seed"));
-  c.threads = int(args.get_int("threads"));
-  if (c.threads < 1) throw UsageError("--threads must be at least 1");
-  return c;
 }
 
 int train_from_imu_csv(const Args& args, const train::TrainConfig& c, const train::Progress& progress) {
@@ -159,7 +86,6 @@ int run_train(int argc, char** argv) {
   Args args("train",
             "Trains ADF-Net, one MCF-Net per grasp gesture and the stationarity MLP on recordings, and writes one model "
             "file (safetensors, the contract of docs/model-file.md) that the Decoder and PyTorch load.");
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   args.option("data", "DIRS_OR_FILES", "recordings, split 3:1:1 by session within each subject")
       .option("train", "FILES", "explicit training recordings (instead of --data)")
       .option("val", "FILES", "explicit validation recordings (default: a held-out tail of each training segment)")
@@ -169,35 +95,13 @@ int run_train(int argc, char** argv) {
       .option("half", "all|odd|even", "with --imu-csv: every trial, or every other one in natural name order (odd: 1st, 3rd, ...)", "all")
       .required("out", "MODEL.safetensors", "the model file to write")
       .option("metrics", "METRICS.json", "test (or validation) metrics: gesture CA, confusion, force R2, stationarity accuracy")
-      .option("fusion", "dual|data|feature|emg_only", "ADF-Net's fusion of sEMG and wrist orientation", "dual")
-      .flag("no-attention", "ADF-Net and MCF-Net without channel and temporal attention")
-      .option("force-fusion", "dual|emg_only", "MCF-Net's inputs (default: dual, emg_only when --fusion emg_only)")
-      .option("epochs", "N", "ADF-Net epochs", std::to_string(train::AdfTrainOptions{}.optimiser.epochs))
-      .option("force-epochs", "N", "MCF-Net epochs", std::to_string(train::McfTrainOptions{}.optimiser.epochs))
-      .option("zupt-epochs", "N", "stationarity MLP epochs", std::to_string(train::MlpTrainOptions{}.optimiser.epochs))
-      .option("batch", "N", "ADF-Net windows per step", std::to_string(train::AdfTrainOptions{}.optimiser.batch))
-      .option("lr", "RATE", "Adam's learning rate for every network (default 1e-3)")
-      .option("patience", "EPOCHS", "early stopping after this many epochs without a better validation score")
-      .option("dropout", "P", "ADF-Net dropout before fc2", "0")
-      .option("sequence", "N", "MCF-Net windows per sequence (truncated BPTT length)", std::to_string(train::McfTrainOptions{}.sequence))
-      .option("window", "SECONDS", "window length", number(signal::WindowTiming{}.length_s))
-      .option("step", "SECONDS", "window step", number(signal::WindowTiming{}.step_s))
-      .option("hidden", "N", "ADF-Net fc1 width", "128")
-      .option("kernel", "K", "convolution kernel of the feature extractors (odd)", "5")
-      .option("fe-blocks", "N", "residual blocks per feature extractor", "2")
-      .option("lstm-hidden", "N", "MCF-Net LSTM width", "64")
-      .option("preprocessing", "auto|none|FILE.json",
-              "sEMG filters (auto: 20-450 Hz band-pass + mains notch at rates >= 1 kHz, none below)", "auto")
-      .option("mains", "HZ", "the notch of the automatic preprocessing (50 or 60; 0 for none)", "50")
-      .option("wrist", "relative|paper", "the wrist-orientation form recorded in the model", "relative")
-      .option("q-offset", "W,X,Y,Z", "world_q_imuworld from `midhmi calibrate`, written to the model", "1,0,0,0")
-      .option("validation-tail", "FRACTION", "without --val: the held-out tail of every labelled segment", "0.2")
       .flag("no-force", "skip the MCF-Nets")
       .flag("no-stationarity", "skip the stationarity MLP")
-      .option("seed", "N", "seed of initialisation and shuffling", "1")
-      .option("threads", "N", "worker threads (the same seed and thread count give the same file bit for bit)",
-              std::to_string(hw))
       .flag("quiet", "no progress lines");
+  add_training_options(args);
+  add_adaptation_options(args);
+  args.option("init", "PARENT.safetensors", "start from a trained model: its architecture, preprocessing and window, its "
+              "weights; the new recordings adapt it");
   args.epilog(
       "Examples:\n"
       "  midhmi train --data recordings/ --out model.safetensors\n"
@@ -205,7 +109,13 @@ int run_train(int argc, char** argv) {
       "  midhmi train --imu-csv ../shared/data/pyshoe-vicon --half odd --label-column zv_vicon --out zupt.safetensors\n"
       "Progress (stderr): network, epoch, loss, train and validation CA (or R2), items/s, ETA; '*' marks a new best.");
   if (!args.parse(argc, argv, std::cout)) return 0;
-  const train::TrainConfig c = config_of(args);
+  train::TrainConfig c = training_config(args);
+  if (args.has("init")) {
+    apply_parent(args, c, train::ParentModel::read(args.get("init")), "--init " + args.get("init"));
+  } else {
+    for (const char* o : {"keep-normalisation", "adapt", "feature-lr-scale"})
+      if (args.has(o)) throw UsageError(std::string("--") + o + " adapts a parent model: it needs --init");
+  }
   const bool quiet = args.has("quiet");
   const train::Progress progress = quiet ? train::Progress{} : train::Progress(print_progress);
   const train::Notice notice = [&](const std::string& s) {
@@ -222,7 +132,7 @@ int run_train(int argc, char** argv) {
   train::TrainData data;
   if (args.has("data")) {
     if (args.has("val") || args.has("test")) throw UsageError("--val and --test go with --train, not --data");
-    train::RecordingSet all = read_set(expand(args.get_list("data"), "--data"));
+    train::RecordingSet all = read_recordings(args.get_list("data"), "--data");
     std::vector<std::string> subjects, sessions;
     for (std::size_t i = 0; i < all.recordings.size(); ++i) {
       subjects.push_back(all.recordings[i].subject);
@@ -233,9 +143,9 @@ int run_train(int argc, char** argv) {
     data.validation = take(all, split.validation);
     data.test = take(all, split.test);
   } else {
-    data.train = read_set(expand(args.get_list("train"), "--train"));
-    if (args.has("val")) data.validation = read_set(expand(args.get_list("val"), "--val"));
-    if (args.has("test")) data.test = read_set(expand(args.get_list("test"), "--test"));
+    data.train = read_recordings(args.get_list("train"), "--train");
+    if (args.has("val")) data.validation = read_recordings(args.get_list("val"), "--val");
+    if (args.has("test")) data.test = read_recordings(args.get_list("test"), "--test");
   }
   notice(std::to_string(data.train.recordings.size()) + " training, " + std::to_string(data.validation.recordings.size()) +
          " validation, " + std::to_string(data.test.recordings.size()) + " test recordings; " + std::to_string(c.threads) +
@@ -254,6 +164,15 @@ int run_train(int argc, char** argv) {
     std::snprintf(buf, sizeof buf, "; %s gesture CA %.1f%%", m.metrics.value("split", std::string("test")).c_str(),
                   100.0 * m.metrics["gesture"]["CA"].get<double>());
     summary += buf;
+    if (m.metrics.contains("baselines")) {
+      std::string b;
+      for (const auto& [name, r] : m.metrics["baselines"].items()) {
+        if (!r.contains("CA")) continue;
+        std::snprintf(buf, sizeof buf, "%s%s %.1f%%", b.empty() ? "" : ", ", name.c_str(), 100.0 * r["CA"].get<double>());
+        b += buf;
+      }
+      if (!b.empty()) summary += " (" + b + " on the same windows)";
+    }
   }
   std::cerr << "midhmi train: " << summary << "\n";
   return 0;

@@ -7,59 +7,38 @@
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/io/myo_dataset.hpp"
-#include "midhmi/signal/aligned_session.hpp"
-#include "midhmi/signal/classifiers/make_classifier.hpp"
-#include "midhmi/signal/classifiers/standardised_classifier.hpp"
-#include "midhmi/signal/metrics.hpp"
+#include "midhmi/train/baselines.hpp"
+#include "midhmi/train/train_model.hpp"
 
 namespace midhmi::eval {
-namespace {
-
-struct FeatureSet {
-  Eigen::MatrixXd x;
-  std::vector<int> y;
-};
-
-FeatureSet features_of(const io::Recording& r, const BaselineSetup& setup, const signal::FeatureExtractor& fx) {
-  signal::AlignOptions align;
-  align.need_wrist = false;
-  const signal::AlignedSession s = signal::align_session(r, align, r.subject + "/" + r.session);
-  signal::WindowOptions wo;
-  wo.samples = signal::window_samples(setup.timing, s.rate_hz);
-  wo.exclude_straddling = true;
-  const auto windows = signal::make_windows(s, wo);
-  FeatureSet f;
-  f.x.resize(Eigen::Index(windows.size()), fx.size(s.channels()));
-  for (std::size_t i = 0; i < windows.size(); ++i) {
-    const auto block = s.emg.block(Eigen::Index(windows[i].first), 0, wo.samples.length, s.channels()).transpose();
-    f.x.row(Eigen::Index(i)) = fx.extract(block.cast<double>()).transpose();
-    f.y.push_back(windows[i].gesture);
-  }
-  return f;
-}
-
-}  // namespace
 
 std::vector<BaselineResult> run_baselines(const std::vector<BaselineSubject>& subjects, const BaselineSetup& setup) {
-  const signal::FeatureExtractor fx(setup.features, setup.thresholds);
+  train::BaselineOptions o;
+  o.classifiers = setup.classifiers;
+  o.features = setup.features;
+  o.thresholds = setup.thresholds;
   std::vector<BaselineResult> out;
   for (const auto& subject : subjects) {
     if (!subject.train.labels) throw InputError(subject.name + "/" + subject.train.session + ": no labels to train on");
-    const int classes = int(subject.train.labels->names.size());
-    const FeatureSet train = features_of(subject.train, setup, fx);
-    std::vector<FeatureSet> tests;
-    for (const auto& t : subject.tests) tests.push_back(features_of(t, setup, fx));
-    for (const auto& name : setup.classifiers) {
-      signal::StandardisedClassifier clf(signal::make_classifier(name));
-      clf.fit(train.x, train.y, classes);
-      for (std::size_t k = 0; k < tests.size(); ++k) {
-        std::vector<int> predicted(tests[k].y.size());
-        for (Eigen::Index i = 0; i < tests[k].x.rows(); ++i)
-          predicted[std::size_t(i)] = clf.predict(tests[k].x.row(i).transpose());
-        out.push_back({subject.name, name, subject.tests[k].session,
-                       signal::classification_accuracy(tests[k].y, predicted), tests[k].y.size()});
-      }
+    // The dataset midhmi train would build (its windows, filters and labels), on every window of the training session.
+    train::TrainData data;
+    data.train.recordings = {subject.train};
+    data.train.sources = {subject.name + "/" + subject.train.session};
+    for (const auto& t : subject.tests) {
+      data.test.recordings.push_back(t);
+      data.test.sources.push_back(subject.name + "/" + t.session);
     }
+    train::TrainConfig c;
+    c.fusion = models::AdfFusion::emg_only;
+    c.timing = setup.timing;
+    c.validation_tail = 0;
+    const train::Dataset d = train::build_training_dataset(data, c, false);
+    const nlohmann::json r = train::classical_baselines(d, d.test, o);
+    for (const auto& name : setup.classifiers)
+      for (std::size_t k = 0; k < subject.tests.size(); ++k) {
+        const auto& per = r.at(name).at("per_recording").at(data.test.sources[k]);
+        out.push_back({subject.name, name, subject.tests[k].session, per.at("CA").get<double>(), per.at("windows").get<std::size_t>()});
+      }
   }
   return out;
 }

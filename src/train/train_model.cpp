@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/natural_order.hpp"
+#include "midhmi/core/sha256.hpp"
 #include "midhmi/core/version.hpp"
 #include "midhmi/train/export.hpp"
 #include "midhmi/core/random.hpp"
@@ -138,7 +140,93 @@ json force_metrics(McfNetTrain<float>& net, const Dataset& d, const std::vector<
   return {{"R2", signal::r2(y, p)}, {"RMSE_N", signal::rmse(y, p)}, {"windows", tgt.size()}};
 }
 
+// The normalisation recorded in the metadata: the method and, with
+// percentiles, the quantiles; and the samples of each session's start left out.
+json normalisation_json(const TrainConfig& c, int settling, bool parents) {
+  json j = {{"emg", c.norm_low_quantile > 0 || c.norm_high_quantile < 1 ? "percentiles" : "min-max"}};
+  if (j["emg"] == "percentiles") j["quantiles"] = {c.norm_low_quantile, c.norm_high_quantile};
+  j["settling_samples"] = settling;
+  if (parents) j["from"] = "the parent model";
+  return j;
+}
+
+// A network of the parent initialises its namesake: every tensor read,
+// counters included; InputError naming the parent and the tensor.
+template <class Net>
+void init_from_parent(Net& net, const std::string& prefix, const ParentModel& parent) {
+  read_tensors(parent.file, net.state_dict(prefix));
+}
+
 }  // namespace
+
+ParentModel ParentModel::read(const std::filesystem::path& path) {
+  ParentModel p;
+  p.name = path.filename().string();
+  p.file = io::SafetensorsFile::read(path);
+  const auto it = p.file.metadata().find("midhmi");
+  if (it == p.file.metadata().end()) throw InputError(path.string() + ": no __metadata__ key 'midhmi': not a midhmi model file");
+  p.metadata = models::ModelMetadata::parse(it->second, path.string());
+  p.sha256 = sha256_hex_of_file(path);
+  return p;
+}
+
+TrainConfig inherit_from_parent(TrainConfig c, const ParentModel& parent) {
+  const json& nets = parent.metadata.networks;
+  if (!nets.contains("adf")) throw InputError(parent.name + ": the parent model has no gesture network 'adf' to start from");
+  models::AdfConfig a;
+  try {
+    a = models::AdfConfig::from_json(nets.at("adf"), "adf");
+  } catch (const ConfigError& e) {
+    throw InputError(parent.name + ": " + e.what());
+  }
+  c.fusion = a.fusion;
+  c.attention = a.attention;
+  c.kernel = a.kernel;
+  c.fe_blocks = a.fe_blocks;
+  c.reduction = a.reduction;
+  c.hidden = a.hidden;
+  for (const auto& [prefix, entry] : nets.items()) {
+    if (prefix.rfind("mcf.", 0) != 0) continue;
+    const models::McfConfig m = models::McfConfig::from_json(entry, prefix);
+    c.force_fusion = m.fusion;
+    c.temporal_kernel = m.temporal_kernel;
+    c.lstm_hidden = m.lstm_hidden;
+    break;
+  }
+  c.preprocessing = parent.metadata.preprocessing;
+  const models::WindowSpec& w = parent.metadata.window;
+  c.timing = {double(w.length) / w.rate_hz, double(w.step) / w.rate_hz};
+  c.wrist = parent.metadata.wrist;
+  const json& norm = parent.metadata.extra.value("normalisation", json::object());
+  if (norm.value("emg", std::string()) == "percentiles" && norm.contains("quantiles")) {
+    c.norm_low_quantile = norm.at("quantiles").at(0).get<double>();
+    c.norm_high_quantile = norm.at("quantiles").at(1).get<double>();
+  } else if (norm.value("emg", std::string()) == "min-max") {
+    c.norm_low_quantile = 0;
+    c.norm_high_quantile = 1;
+  }
+  return c;
+}
+
+Dataset build_training_dataset(const TrainData& data, const TrainConfig& c, bool with_force) {
+  if (data.train.recordings.empty()) throw InputError("no training recordings");
+  const io::Recording& first = data.train.recordings.front();
+  if (!first.emg) throw InputError(name_of(data.train, 0) + ": no sEMG stream ('emg') to train on");
+  DatasetOptions dopt;
+  dopt.align.preprocessing = resolve_preprocessing(c, first.emg->rate_hz);
+  dopt.align.wrist = c.wrist;
+  dopt.align.q_offset = c.q_offset;
+  dopt.align.need_force = with_force;
+  dopt.align.need_wrist = c.fusion != models::AdfFusion::emg_only || (with_force && c.mcf_fusion() == models::McfFusion::dual);
+  dopt.timing = c.timing;
+  dopt.range.low_quantile = c.norm_low_quantile;
+  dopt.range.high_quantile = c.norm_high_quantile;
+  std::vector<std::string> sources;
+  for (const RecordingSet* set : {&data.train, &data.validation, &data.test})
+    for (std::size_t i = 0; i < set->recordings.size(); ++i) sources.push_back(name_of(*set, i));
+  return build_dataset(pointers(data.train), pointers(data.validation), pointers(data.test), sources, dopt,
+                       data.validation.recordings.empty() ? c.validation_tail : 0.0);
+}
 
 SplitIndices split_by_subject(const std::vector<std::string>& subjects, const std::vector<std::string>& sessions) {
   std::map<std::string, std::vector<std::size_t>> by_subject;
@@ -159,8 +247,11 @@ SplitIndices split_by_subject(const std::vector<std::string>& subjects, const st
   return out;
 }
 
-TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Progress& progress, const Notice& notice) {
+TrainedModel train_model(const TrainData& data, const TrainConfig& config, const Progress& progress, const Notice& notice) {
   if (data.train.recordings.empty()) throw InputError("no training recordings");
+  // With a parent, its architecture, preprocessing and window are the ones trained.
+  const TrainConfig c = config.init ? inherit_from_parent(config, config.init->parent) : config;
+  const ParentModel* parent = c.init ? &c.init->parent : nullptr;
   TrainedModel out;
   auto note = [&](const std::string& s) {
     out.notices.push_back(s);
@@ -170,6 +261,9 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
   if (!first.emg) throw InputError(name_of(data.train, 0) + ": no sEMG stream ('emg') to train on");
   const double rate = first.emg->rate_hz;
   const signal::Preprocessing pre = resolve_preprocessing(c, rate);
+  if (parent && std::abs(parent->metadata.window.rate_hz - rate) > 1e-6 * rate)
+    throw InputError(name_of(data.train, 0) + ": sEMG at " + std::to_string(rate) + " Hz, the parent model " + parent->name +
+                     " was trained at " + std::to_string(parent->metadata.window.rate_hz) + " Hz");
 
   // Force networks need a force stream in every recording.
   bool with_force = c.train_force;
@@ -180,18 +274,15 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
         with_force = false;
       }
 
-  DatasetOptions dopt;
-  dopt.align.preprocessing = pre;
-  dopt.align.wrist = c.wrist;
-  dopt.align.q_offset = c.q_offset;
-  dopt.align.need_force = with_force;
-  dopt.align.need_wrist = c.fusion != models::AdfFusion::emg_only || (with_force && c.mcf_fusion() == models::McfFusion::dual);
-  dopt.timing = c.timing;
-  std::vector<std::string> sources;
-  for (const RecordingSet* set : {&data.train, &data.validation, &data.test})
-    for (std::size_t i = 0; i < set->recordings.size(); ++i) sources.push_back(name_of(*set, i));
-  const Dataset d = build_dataset(pointers(data.train), pointers(data.validation), pointers(data.test), sources, dopt,
-                                  data.validation.recordings.empty() ? c.validation_tail : 0.0);
+  Dataset d = build_training_dataset(data, c, with_force);
+  if (parent && c.init->keep_normalisation) {
+    const auto lo = parent->file.values<double>("adf.norm.emg_min"), hi = parent->file.values<double>("adf.norm.emg_max");
+    if (Eigen::Index(lo.size()) != d.range.min.size() || Eigen::Index(hi.size()) != d.range.max.size())
+      throw InputError(parent->name + ": its normalisation has " + std::to_string(lo.size()) + " channels, the recordings " +
+                       std::to_string(d.range.min.size()));
+    d.range.min = Eigen::Map<const Eigen::VectorXd>(lo.data(), Eigen::Index(lo.size()));
+    d.range.max = Eigen::Map<const Eigen::VectorXd>(hi.data(), Eigen::Index(hi.size()));
+  }
   const bool tail_validation = data.validation.recordings.empty() && c.validation_tail > 0;
   if (tail_validation)
     note("validation: the last " + std::to_string(int(std::lround(100 * c.validation_tail))) +
@@ -211,6 +302,16 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
                      {"validation", tail_validation ? "tails of the training segments" : "recordings"},
                      {"window_s", {c.timing.length_s, c.timing.step_s}},
                      {"networks", json::object()}};
+  if (parent)
+    provenance["parent"] = {{"file", parent->name},
+                            {"sha256", parent->sha256},
+                            {"normalisation", c.init->keep_normalisation ? "the parent's" : "fitted on the training recordings"},
+                            {"feature_lr_scale", c.adf.feature_lr_scale}};
+  if (c.adf.augment.active()) {
+    const AugmentOptions& a = c.adf.augment;
+    provenance["augment"] = {{"gain_sd", a.gain_sd}, {"noise_snr_db", a.noise_snr_db}, {"shift_s", a.shift_s},
+                             {"electrode_shift", a.electrode_shift}};
+  }
   out.metrics = {{"split", scored_name}};
   json seconds = json::object();
 
@@ -224,13 +325,28 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
   adf_cfg.reduction = c.reduction;
   adf_cfg.hidden = c.hidden;
   adf_cfg.fusion = c.fusion;
+  if (parent) {
+    const models::AdfConfig from_file = models::AdfConfig::from_json(parent->metadata.networks.at("adf"), "adf");
+    if (from_file.emg_channels != d.channels)
+      throw InputError(parent->name + ": its gesture network reads " + std::to_string(from_file.emg_channels) +
+                       " sEMG channels, the recordings have " + std::to_string(d.channels));
+    if (from_file.classes != d.classes)
+      throw InputError(parent->name + ": its gesture classes differ from the recordings' label names");
+    adf_cfg.reduction = from_file.reduction;
+  }
   adf_cfg.validate();
   out.adf = std::make_unique<AdfNetTrain<float>>(adf_cfg, seeds.next(), c.adf.dropout);
+  if (parent) init_from_parent(*out.adf, "adf", *parent);
   const NetworkReport adf_rep = train_adf(*out.adf, d, c.adf, pool, seeds.next(), progress);
   provenance["networks"]["adf"] = network_json(adf_rep, "CA");
   seconds["adf"] = adf_rep.seconds;  // in the metrics only: the file stays the same bit for bit
   out.metadata.networks["adf"] = adf_cfg.to_json();
   if (!scored.empty()) out.metrics["gesture"] = gesture_metrics(*out.adf, d, scored);
+  if (!scored.empty() && c.baselines) {
+    const auto t0 = std::chrono::steady_clock::now();
+    out.metrics["baselines"] = classical_baselines(d, scored, c.baseline);
+    seconds["baselines"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
 
   // One MCF-Net per grasp gesture.
   if (with_force) {
@@ -249,8 +365,18 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
       cfg.lstm_hidden = c.lstm_hidden;
       cfg.fusion = c.mcf_fusion();
       cfg.validate("mcf." + name);
+      const bool from_parent = parent && parent->metadata.networks.contains("mcf." + name);
+      if (from_parent) {
+        cfg = models::McfConfig::from_json(parent->metadata.networks.at("mcf." + name), "mcf." + name);
+        if (cfg.emg_channels != d.channels)
+          throw InputError(parent->name + ": its force network 'mcf." + name + "' reads " + std::to_string(cfg.emg_channels) +
+                           " sEMG channels, the recordings have " + std::to_string(d.channels));
+      }
       auto net = std::make_unique<McfNetTrain<float>>(cfg, net_seed);
-      const NetworkReport rep = train_mcf(*net, d, int(g), c.mcf, pool, train_seed, progress);
+      if (from_parent) init_from_parent(*net, "mcf." + name, *parent);
+      McfTrainOptions mo = c.mcf;
+      if (!from_parent) mo.feature_lr_scale = 1.0;  // a network trained afresh learns everything
+      const NetworkReport rep = train_mcf(*net, d, int(g), mo, pool, train_seed, progress);
       provenance["networks"]["mcf." + name] = network_json(rep, "R2");
       seconds["mcf." + name] = rep.seconds;
       out.metadata.networks["mcf." + name] = cfg.to_json();
@@ -287,6 +413,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
     } else {
       const StationaritySamples train = concat(train_parts), val = concat(val_parts);
       out.zupt = std::make_unique<StationarityMlpTrain<float>>(zupt_seed);
+      if (parent && parent->metadata.networks.contains("zupt")) init_from_parent(*out.zupt, "zupt", *parent);
       const NetworkReport rep = train_mlp(*out.zupt, train, val.y.empty() ? nullptr : &val, c.mlp, pool, zupt_train_seed, progress);
       provenance["networks"]["zupt"] = network_json(rep, "CA");
       seconds["zupt"] = rep.seconds;
@@ -303,6 +430,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
   out.metadata.q_offset = c.q_offset;
   out.metadata.wrist = c.wrist;
   out.metadata.extra["training"] = provenance;
+  out.metadata.extra["normalisation"] = normalisation_json(c, pre.settling_samples(), parent && c.init->keep_normalisation);
   out.metrics["training"] = provenance["networks"];
   out.metrics["training_seconds"] = seconds;
   return out;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <string>
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/random.hpp"
@@ -14,6 +16,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using nn::train::BatchLayout;
+using nn::train::Param;
 using nn::train::StateDict;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -44,12 +47,20 @@ class Snapshot {
 };
 
 // Adam over a network's trainable tensors, with the schedule and clipping.
+// `lr_scale(name)` gives a tensor's rate relative to the schedule's; a
+// tensor of scale 0 is frozen: neither stepped nor counted in the clipping.
+using LrScale = std::function<double(const std::string&)>;
+
 class Optimiser {
  public:
-  Optimiser(const StateDict<float>& state, const OptimiserOptions& o)
+  Optimiser(const StateDict<float>& state, const OptimiserOptions& o, const LrScale& lr_scale = {})
       : o_(o), adam_({o.lr, 0.9, 0.999, 1e-8, o.weight_decay, o.decoupled_weight_decay}) {
-    for (auto* p : state.parameters()) {
-      adam_.add(p->value.data(), p->grad.data(), p->value.size());
+    for (const auto& e : state.entries()) {
+      if (e.kind != StateDict<float>::Kind::parameter) continue;
+      const double scale = lr_scale ? lr_scale(e.name) : 1.0;
+      if (scale == 0.0) continue;
+      Param<float>* p = e.tensor;
+      adam_.add(p->value.data(), p->grad.data(), p->value.size(), scale);
       grads_.push_back({p->grad.data(), p->grad.size()});
     }
     schedule_.kind = o.schedule;
@@ -177,9 +188,15 @@ NetworkReport train_adf(AdfNetTrain<float>& net, const Dataset& d, const AdfTrai
     weights *= double(present) / weights.sum();
   }
   const StateDict<float> state = net.state_dict();
-  Optimiser opt(state, o.optimiser);
+  const bool frozen = o.feature_lr_scale == 0.0;
+  net.set_features_frozen(frozen);
+  Optimiser opt(state, o.optimiser,
+                [&](const std::string& name) { return AdfNetTrain<float>::is_feature_tensor(name) ? o.feature_lr_scale : 1.0; });
   Rng rng(seed);
   net.set_dropout_seed(rng.fork());
+  Augmenter augment(o.augment, seed, d.rate_hz);
+  if (o.augment.electrode_shift > 0)
+    for (const auto& s : d.train) ring_layout(s.layout, s.aligned->channels(), s.source);  // refused before any epoch
   Snapshot best;
   NetworkReport rep;
   rep.train_items = long(train.size());
@@ -198,7 +215,7 @@ NetworkReport train_adf(AdfNetTrain<float>& net, const Dataset& d, const AdfTrai
     for (std::size_t b = 0; b + 2 <= train.size(); b += batch) {
       const std::size_t e = std::min(train.size(), b + batch);
       const BatchLayout l = net.layout(int(e - b), d.samples.length);
-      fill_batch(train, b, e, l, emg, quat);
+      augment.fill_batch(train, b, e, l, emg, quat);  // fill_batch() itself when no augmentation is on
       targets.clear();
       for (std::size_t i = b; i < e; ++i) targets.push_back(train[i].session->windows[train[i].window].gesture);
       net.zero_grad();
@@ -209,7 +226,7 @@ NetworkReport train_adf(AdfNetTrain<float>& net, const Dataset& d, const AdfTrai
       net.backward(ce.grad.cast<float>());
       opt.step();
     }
-    {
+    if (!frozen) {  // every BatchNorm of ADF-Net is in the feature extractors, whose statistics a frozen part keeps
       // The epoch's shuffled order: a sample of the training windows.
       const std::size_t nb = std::max<std::size_t>(1, std::min(train.size(), kBatchNormWindows) / batch);
       recompute_batchnorm(net, nb, [&](std::size_t k) {
@@ -229,6 +246,7 @@ NetworkReport train_adf(AdfNetTrain<float>& net, const Dataset& d, const AdfTrai
     if (stop.update(improved)) break;
   }
   if (!best.empty()) best.restore(state);
+  net.set_features_frozen(false);
   net.set_training(false);
   rep.seconds = seconds_since(t_start);
   return rep;
@@ -325,7 +343,10 @@ NetworkReport train_mcf(McfNetTrain<float>& net, const Dataset& d, int gesture, 
   net.set_force_scaling(float(scale), float(mean));
 
   const StateDict<float> state = net.state_dict(name);
-  Optimiser opt(state, o.optimiser);
+  const bool frozen = o.feature_lr_scale == 0.0;
+  net.set_features_frozen(frozen);
+  Optimiser opt(state, o.optimiser,
+                [&](const std::string& n) { return McfNetTrain<float>::is_feature_tensor(n) ? o.feature_lr_scale : 1.0; });
   Rng rng(seed);
   Snapshot best;
   NetworkReport rep;
@@ -361,7 +382,7 @@ NetworkReport train_mcf(McfNetTrain<float>& net, const Dataset& d, int gesture, 
       net.backward(mse.grad.cast<float>());
       opt.step();
     }
-    {
+    if (!frozen) {  // MCF-Net's BatchNorms are all in its feature extractors
       const std::size_t per_batch = std::max<std::size_t>(1, std::min(train.size(), batch));
       const std::size_t windows_per_batch = per_batch * std::size_t(o.sequence);
       const std::size_t nb = std::max<std::size_t>(1, std::min(train.size() * std::size_t(o.sequence), kBatchNormWindows) / windows_per_batch);
@@ -385,6 +406,7 @@ NetworkReport train_mcf(McfNetTrain<float>& net, const Dataset& d, int gesture, 
   }
   rep.val_items = long(est.size());
   if (!best.empty()) best.restore(state);
+  net.set_features_frozen(false);
   net.set_training(false);
   rep.seconds = seconds_since(t_start);
   return rep;

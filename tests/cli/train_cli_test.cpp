@@ -156,6 +156,45 @@ TEST_F(TrainCli, DataThatCannotTrainIsRefusedByName) {
   EXPECT_NE(r.err.find("--epochs must be at least 1"), std::string::npos) << r.err;
 }
 
+TEST_F(TrainCli, AdaptingAParentRefusesAnotherArchitectureAndReportsTheBaselines) {
+  const auto parent = path("parent.safetensors");
+  auto r = test::run_cli("train --train " + session(1) + "," + session(2) + " --fusion emg_only --no-force --no-stationarity "
+                         "--window 0.26 --step 0.05 --epochs 2 --threads 2 --quiet --out " + parent.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The last line puts the network beside LDA and the random forest on the same windows.
+  EXPECT_NE(r.err.find("(LDA "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(", RF "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("on the same windows)"), std::string::npos) << r.err;
+
+  r = test::run_cli("train --init " + parent.string() + " --train " + session(3) + " --kernel 7 --out " + path("k.safetensors").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--kernel 7 conflicts with --init " + parent.string() + ": the parent model has 5"), std::string::npos) << r.err;
+  r = test::run_cli("train --init " + parent.string() + " --train " + session(3) + " --window 0.075 --out " + path("w.safetensors").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--window 0.075 conflicts"), std::string::npos) << r.err;
+  r = test::run_cli("train --train " + session(3) + " --adapt head --out " + path("h.safetensors").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--adapt adapts a parent model: it needs --init"), std::string::npos) << r.err;
+
+  const auto child = path("child.safetensors"), metrics = path("child.json");
+  r = test::run_cli("train --init " + parent.string() + " --train " + session(3) + " --test " + session(4) +
+                    " --no-force --no-stationarity --adapt head --epochs 2 --threads 2 --quiet --out " + child.string() +
+                    " --metrics " + metrics.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto loaded = models::Model<float>::load(child);
+  EXPECT_EQ(loaded.metadata().window.length, 52);  // the parent's 260 ms
+  EXPECT_EQ(loaded.metadata().extra.at("training").at("parent").at("file"), "parent.safetensors");
+  const json m = json::parse(test::read_file(metrics));
+  EXPECT_TRUE(m.at("baselines").contains("LDA"));
+
+  // The same comparison without a network, on any recordings.
+  r = test::run_cli("eval-baselines --train " + session(1) + "," + session(2) + " --test " + session(4) +
+                    " --window 0.26 --step 0.05 --classifiers LDA,RF");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| LDA | "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| RF | "), std::string::npos) << r.out;
+}
+
 TEST_F(TrainCli, StationarityMlpAloneFromImuCsv) {
   // A hand that rests and moves in alternation, with the 0/1 column.
   std::string csv = "t,ax,ay,az,gx,gy,gz,zv\n";

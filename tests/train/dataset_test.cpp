@@ -11,8 +11,8 @@
 namespace midhmi::train {
 namespace {
 
-using test::ramp_recording;
-using test::Segment;
+using synthetic::ramp_recording;
+using synthetic::Segment;
 
 const std::vector<std::string> kNames = {"Re", "A", "B"};
 

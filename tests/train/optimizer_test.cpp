@@ -48,6 +48,17 @@ TEST(Adam, FirstStepsByHand) {
   EXPECT_EQ(adam.steps(), 2);
 }
 
+TEST(Adam, ATensorsLearningRateScaleScalesItsStepsAndItsDecay) {
+  // PyTorch's parameter groups: the second tensor learns at a quarter of the rate.
+  std::vector<double> p = {1.0}, q = {1.0}, g = {0.5};
+  Adam<double> adam({.lr = 0.1, .weight_decay = 0.5, .decoupled = true});
+  adam.add(p.data(), g.data(), 1);
+  adam.add(q.data(), g.data(), 1, 0.25);
+  adam.step();
+  EXPECT_NEAR(p[0], 1.0 * (1 - 0.1 * 0.5) - 0.1 * 0.5 / (0.5 + 1e-8), 1e-15);
+  EXPECT_NEAR(q[0], 1.0 * (1 - 0.025 * 0.5) - 0.025 * 0.5 / (0.5 + 1e-8), 1e-15);
+}
+
 TEST(Adam, CoupledAndDecoupledWeightDecay) {
   std::vector<double> a = {2.0}, b = {2.0}, g = {1.0};
   Adam<double> coupled({.lr = 0.1, .weight_decay = 0.5});

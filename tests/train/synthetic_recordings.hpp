@@ -9,7 +9,7 @@
 #include "midhmi/core/random.hpp"
 #include "midhmi/io/recording.hpp"
 
-namespace midhmi::train::test {
+namespace midhmi::train::synthetic {
 
 struct Segment {
   int gesture;
@@ -69,4 +69,4 @@ inline io::Recording active_channel_recording(const std::vector<Segment>& segmen
   return r;
 }
 
-}  // namespace midhmi::train::test
+}  // namespace midhmi::train::synthetic

@@ -13,8 +13,8 @@
 namespace midhmi::train {
 namespace {
 
-using test::active_channel_recording;
-using test::Segment;
+using synthetic::active_channel_recording;
+using synthetic::Segment;
 
 const std::vector<std::string> kNames = {"Re", "A", "B"};
 const std::vector<Segment> kSegments = {{0, 2}, {1, 2}, {0, 2}, {2, 2}, {0, 2}, {1, 2}, {0, 2}, {2, 2}};
@@ -132,7 +132,9 @@ TEST(Trainer, ForceSequencesAreConsecutiveWindowsOfOneGesture) {
       for (std::size_t i = 0; i < s.size(); ++i) {
         const signal::Window& w = s[i].session->windows[s[i].window];
         EXPECT_EQ(w.gesture, g);
-        if (i) EXPECT_EQ(w.first, s[i - 1].session->windows[s[i - 1].window].first + 10);
+        if (i) {
+          EXPECT_EQ(w.first, s[i - 1].session->windows[s[i - 1].window].first + 10);
+        }
       }
     }
   }

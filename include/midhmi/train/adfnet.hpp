@@ -13,6 +13,7 @@
 // In eval mode (set_training(false)) the logits are those of models::AdfNet
 // loaded with this network's state (StateSource(state_dict())).
 #include <optional>
+#include <string>
 
 #include "midhmi/models/network_config.hpp"
 #include "midhmi/nn/train/channel_attention.hpp"
@@ -84,8 +85,25 @@ class AdfNetTrain {
   void set_training(bool on) noexcept {
     training_ = on;
     for (auto* fe : {&fe_data_, &fe_emg_, &fe_quat_})
-      if (*fe) (*fe)->set_training(on);
+      if (*fe) (*fe)->set_training(on && !frozen_);
     drop_.set_training(on);
+  }
+  /// Frozen feature extraction (the feature extractors and their channel
+  /// attention): it runs in eval mode (BatchNorm on its running
+  /// statistics, which stay), and no gradient reaches it, so its tensors
+  /// keep their bytes while the head (fusion_weight, fc1, fc2) learns: the
+  /// adaptation of a trained network to a new user from little data.
+  void set_features_frozen(bool on) noexcept {
+    frozen_ = on;
+    set_training(training_);
+  }
+  bool features_frozen() const noexcept { return frozen_; }
+  /// Whether a state_dict name (under any prefix) is part of the feature
+  /// extraction rather than the head.
+  static bool is_feature_tensor(const std::string& name) {
+    for (const char* part : {"fe_data.", "fe_emg.", "fe_quat.", "att_data.", "att_feat.", "att_emg."})
+      if (name.rfind(part, 0) == 0 || name.find(std::string(".") + part) != std::string::npos) return true;
+    return false;
   }
   /// Every BatchNorm1d, in state_dict order.
   template <class F>
@@ -186,6 +204,7 @@ class AdfNetTrain {
       dzd = dz;
       dzf = dz;
     }
+    if (frozen_) return;
     if (has_data()) {
       std::optional<In<T>> d(std::in_place, mean_d_.backward(dzd_.view()));
       if (att_data_) d.emplace(att_data_->backward(*d, p));
@@ -218,7 +237,7 @@ class AdfNetTrain {
 
   models::AdfConfig c_;
   ThreadPool* pool_ = &serial_pool();
-  bool training_ = true;
+  bool training_ = true, frozen_ = false;
   EmgMinMax<T> norm_;
   std::optional<FeatureExtractor<T>> fe_data_, fe_emg_, fe_quat_;
   std::optional<ChannelAttention<T>> att_data_, att_feat_, att_emg_;

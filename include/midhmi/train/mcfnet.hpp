@@ -14,6 +14,7 @@
 // In eval mode the forces are those of models::McfNet stepped through each
 // sequence from the same state.
 #include <optional>
+#include <string>
 
 #include "midhmi/models/network_config.hpp"
 #include "midhmi/nn/train/feature_extractor.hpp"
@@ -82,8 +83,21 @@ class McfNetTrain {
 
   void set_training(bool on) noexcept {
     training_ = on;
-    fe_emg_.set_training(on);
-    if (fe_quat_) fe_quat_->set_training(on);
+    fe_emg_.set_training(on && !frozen_);
+    if (fe_quat_) fe_quat_->set_training(on && !frozen_);
+  }
+  /// Frozen feature extraction (the feature extractors and their temporal
+  /// attention), as AdfNetTrain's: eval mode, no gradient, the tensors keep
+  /// their bytes; the fusion convolutions, the LSTM and the output learn.
+  void set_features_frozen(bool on) noexcept {
+    frozen_ = on;
+    set_training(training_);
+  }
+  bool features_frozen() const noexcept { return frozen_; }
+  static bool is_feature_tensor(const std::string& name) {
+    for (const char* part : {"fe_emg.", "fe_quat.", "tatt_emg.", "tatt_quat."})
+      if (name.rfind(part, 0) == 0 || name.find(std::string(".") + part) != std::string::npos) return true;
+    return false;
   }
   /// Every BatchNorm1d, in state_dict order.
   template <class F>
@@ -170,7 +184,8 @@ class McfNetTrain {
     auto dy = dy_.resize(1, dforce.cols());
     dy = dforce * force_scale_.value[0];
     const auto dz = lstm_.backward(out_.backward(dy_.view(), p), dh_n, dc_n, p);
-    const auto df = fuse1_.backward(relu1_.backward(fuse2_.backward(relu2_.backward(mean_.backward(dz), p), p), p), p);
+    const auto df = fuse1_.backward(relu1_.backward(fuse2_.backward(relu2_.backward(mean_.backward(dz), p), p), p), p, !frozen_);
+    if (frozen_) return;
     if (!dual()) {
       fe_emg_.backward(tatt_emg_ ? tatt_emg_->backward(df, p) : df, p, false);
       return;
@@ -192,7 +207,7 @@ class McfNetTrain {
 
   models::McfConfig c_;
   ThreadPool* pool_ = &serial_pool();
-  bool training_ = true;
+  bool training_ = true, frozen_ = false;
   EmgMinMax<T> norm_;
   Param<T> force_scale_, force_offset_;
   FeatureExtractor<T> fe_emg_;

@@ -25,23 +25,26 @@ class Adam {
   explicit Adam(const AdamOptions& o = {}) : o_(o) {}
 
   /// Registers a parameter tensor: its values and the gradient buffer the
-  /// backward pass fills (both outlive the optimiser, same size).
-  void add(T* value, const T* grad, Eigen::Index size) {
-    tensors_.push_back({value, grad, size, Eigen::VectorXd::Zero(size), Eigen::VectorXd::Zero(size)});
+  /// backward pass fills (both outlive the optimiser, same size), and its
+  /// learning rate relative to lr() (PyTorch's parameter groups: a part
+  /// adapted more slowly than the rest).
+  void add(T* value, const T* grad, Eigen::Index size, double lr_scale = 1.0) {
+    tensors_.push_back({value, grad, size, lr_scale, Eigen::VectorXd::Zero(size), Eigen::VectorXd::Zero(size)});
   }
 
   void step() {
     ++t_;
     const double bc1 = 1.0 - std::pow(o_.beta1, double(t_));
     const double bc2_sqrt = std::sqrt(1.0 - std::pow(o_.beta2, double(t_)));
-    const double step_size = o_.lr / bc1;
     for (auto& x : tensors_) {
+      const double lr = o_.lr * x.lr_scale;
+      const double step_size = lr / bc1;
       Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>> p(x.value, x.size);
       const Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>> g_in(x.grad, x.size);
       Eigen::VectorXd g = g_in.template cast<double>();
       Eigen::VectorXd pd = p.template cast<double>();
       if (o_.weight_decay != 0) {
-        if (o_.decoupled) pd *= 1.0 - o_.lr * o_.weight_decay;
+        if (o_.decoupled) pd *= 1.0 - lr * o_.weight_decay;
         else g += o_.weight_decay * pd;
       }
       x.m = o_.beta1 * x.m + (1 - o_.beta1) * g;
@@ -60,6 +63,7 @@ class Adam {
     T* value;
     const T* grad;
     Eigen::Index size;
+    double lr_scale;
     Eigen::VectorXd m, v;
   };
   AdamOptions o_;

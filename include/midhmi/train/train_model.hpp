@@ -17,9 +17,27 @@
 #include "midhmi/io/recording.hpp"
 #include "midhmi/models/model_file.hpp"
 #include "midhmi/models/network_config.hpp"
+#include "midhmi/train/baselines.hpp"
 #include "midhmi/train/trainer.hpp"
 
 namespace midhmi::train {
+
+/// A trained model file to start from (`midhmi train --init`).
+struct ParentModel {
+  std::string name;    ///< its file name, for provenance
+  std::string sha256;  ///< of its bytes
+  io::SafetensorsFile file;
+  models::ModelMetadata metadata;
+  /// InputError naming the file when it cannot be read or is not a model file.
+  static ParentModel read(const std::filesystem::path& path);
+};
+
+struct InitOptions {
+  ParentModel parent;
+  /// false (default): the normalisation is fitted on the new training
+  /// recordings; true: the parent's norm.emg_min / emg_max are kept.
+  bool keep_normalisation = false;
+};
 
 struct TrainConfig {
   // The networks (the contract's config keys; defaults are the paper's).
@@ -35,6 +53,9 @@ struct TrainConfig {
   WristForm wrist = WristForm::relative;
   Quatd q_offset;                                      ///< calibration written to the file (midhmi calibrate)
   double validation_tail = 0.2;                        ///< without validation recordings: this tail of every labelled segment
+  /// norm.emg_min / emg_max: these quantiles of the training sEMG per
+  /// channel (0, 1: the minimum and maximum), recorded in the metadata.
+  double norm_low_quantile = 0.0, norm_high_quantile = 1.0;
 
   // What to train, and how.
   bool train_force = true;                             ///< MCF-Nets, when the recordings have force
@@ -44,6 +65,9 @@ struct TrainConfig {
   MlpTrainOptions mlp;
   std::uint64_t seed = 1;
   int threads = 1;
+  std::optional<InitOptions> init;                     ///< start from a parent model (its architecture, its weights)
+  bool baselines = true;                               ///< LDA and the random forest on the same windows, in the metrics
+  BaselineOptions baseline;
 
   models::McfFusion mcf_fusion() const {
     return force_fusion ? *force_fusion : fusion == models::AdfFusion::emg_only ? models::McfFusion::emg_only : models::McfFusion::dual;
@@ -89,6 +113,20 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
 /// `zupt` network, for `midhmi pose --detector mlp`.
 TrainedModel train_stationarity_model(const std::vector<io::ImuCsv>& train, const std::vector<io::ImuCsv>& validation,
                                       const TrainConfig& config, const Progress& progress = {});
+
+/// `config` with what a parent model fixes: the networks' architecture
+/// (ADF-Net's fusion, attention, kernel, blocks, reduction and hidden
+/// width; the MCF-Nets' fusion, temporal kernel and LSTM width when it has
+/// them), the preprocessing, the window, the wrist form, and its recorded
+/// normalisation quantiles. InputError naming the file when it has no
+/// ADF-Net.
+TrainConfig inherit_from_parent(TrainConfig config, const ParentModel& parent);
+
+/// The dataset train_model() trains on: the recordings aligned, filtered
+/// and cut into windows with `config`'s settings (the sEMG rate of the
+/// first training recording picks the automatic preprocessing), the
+/// normalisation fitted on the training split.
+Dataset build_training_dataset(const TrainData& data, const TrainConfig& config, bool with_force);
 
 /// Recordings split 3:1:1 by session within each subject, as the paper
 /// (sessions in natural order: "session2" before "session10"): indices

@@ -17,6 +17,7 @@
 
 #include "midhmi/io/imu_csv.hpp"
 #include "midhmi/train/adfnet.hpp"
+#include "midhmi/train/augmentation.hpp"
 #include "midhmi/train/mcfnet.hpp"
 #include "midhmi/train/stationarity_mlp.hpp"
 #include "midhmi/core/thread_pool.hpp"
@@ -41,11 +42,17 @@ struct AdfTrainOptions {
   OptimiserOptions optimiser;
   bool class_weights = true;      ///< inverse-frequency weights in the cross-entropy (rest dominates the data)
   double dropout = 0.0;           ///< before fc2
+  /// The feature extraction's learning rate relative to the head's, for
+  /// adapting a trained network: 1 adapts everything alike, 0 freezes the
+  /// feature extractors and attention (they keep their bytes).
+  double feature_lr_scale = 1.0;
+  AugmentOptions augment;         ///< of the training windows (off by default)
 };
 
 struct McfTrainOptions {
   OptimiserOptions optimiser{30, 8};
   int sequence = 8;               ///< windows per training sequence: the truncated BPTT length
+  double feature_lr_scale = 1.0;  ///< as AdfTrainOptions'
 };
 
 struct MlpTrainOptions {

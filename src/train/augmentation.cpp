@@ -1,0 +1,109 @@
+#include "midhmi/train/augmentation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "midhmi/core/error.hpp"
+
+namespace midhmi::train {
+
+void AugmentOptions::validate() const {
+  if (!(gain_sd >= 0 && gain_sd <= 2)) throw ConfigError("augmentation: the gain's sd must lie in [0, 2] (got " + std::to_string(gain_sd) + ")");
+  if (!std::isfinite(noise_snr_db)) throw ConfigError("augmentation: the noise SNR must be a finite number of dB");
+  if (!(shift_s >= 0 && shift_s <= 10)) throw ConfigError("augmentation: the time shift must lie in [0, 10] s (got " + std::to_string(shift_s) + ")");
+  if (!(electrode_shift >= 0 && electrode_shift <= 1000))
+    throw ConfigError("augmentation: the electrode shift must be a non-negative number of electrodes (got " +
+                      std::to_string(electrode_shift) + ")");
+}
+
+RingLayout ring_layout(const std::string& layout, int channels, const std::string& source) {
+  if (layout.empty())
+    throw InputError(source + ": the sEMG stream has no electrode 'layout' (rows x columns, e.g. '1x8'), which the electrode "
+                              "shift augmentation needs");
+  int rows = 0, columns = 0;
+  char tail = 0;
+  if (std::sscanf(layout.c_str(), "%dx%d%c", &rows, &columns, &tail) != 2 || rows < 1 || columns < 1)
+    throw InputError(source + ": electrode layout '" + layout + "' is not 'rows x columns'");
+  if (rows * columns != channels)
+    throw InputError(source + ": electrode layout '" + layout + "' has " + std::to_string(rows * columns) + " electrodes, the sEMG " +
+                     std::to_string(channels) + " channels");
+  return {rows, columns};
+}
+
+void rotate_rings(const nn::Mat<float>& x, const RingLayout& rings, double electrodes, nn::Mat<float>& y) {
+  const int n = rings.columns;
+  y.resize(x.rows(), x.cols());
+  // Column j takes the value at position j - electrodes around the ring:
+  // between columns j - i0 and j - i0 - 1 (i0 = floor), weights 1 - f and f.
+  const double i0 = std::floor(electrodes);
+  const float f = float(electrodes - i0);
+  const int shift = int(((long long)(i0) % n + n) % n);
+  for (int r = 0; r < rings.rows; ++r)
+    for (int j = 0; j < n; ++j) {
+      const int a = r * n + (j - shift + n) % n, b = r * n + (j - shift - 1 + 2 * n) % n;
+      y.row(r * n + j) = (1.0f - f) * x.row(a) + f * x.row(b);
+    }
+}
+
+Augmenter::Augmenter(const AugmentOptions& options, std::uint64_t seed, double rate_hz) : o_(options), rng_(mix_seed(seed, 0xA06)) {
+  o_.validate();
+  max_shift_ = int(std::lround(o_.shift_s * rate_hz));
+}
+
+namespace {
+
+// The window's first sample moved by `delta` where the moved window stays
+// in the session, on valid samples of one label; the original otherwise.
+std::size_t shifted_start(const SessionData& s, const signal::Window& w, int length, int delta) {
+  if (delta == 0) return w.first;
+  const long first = long(w.first) + delta;
+  if (first < 0 || first + length > long(s.aligned->size())) return w.first;
+  const auto& g = s.aligned->gesture;
+  const auto& valid = s.aligned->valid;
+  for (long k = first; k < first + length; ++k)
+    if (g[std::size_t(k)] != w.gesture || !valid[std::size_t(k)]) return w.first;
+  return std::size_t(first);
+}
+
+}  // namespace
+
+void Augmenter::fill_batch(const std::vector<WindowRef>& windows, std::size_t begin, std::size_t end, const nn::train::BatchLayout& l,
+                           nn::Mat<float>& emg, nn::Mat<float>& quat) {
+  if (!o_.active()) {
+    train::fill_batch(windows, begin, end, l, emg, quat);
+    return;
+  }
+  const int c = windows[begin].session->aligned->channels();
+  emg.setZero(c, l.cols());
+  quat.setZero(4, l.cols());
+  for (std::size_t i = begin; i < end; ++i) {
+    const SessionData& s = *windows[i].session;
+    const signal::Window& win = s.windows[windows[i].window];
+    const int n = int(i - begin);
+    // The draws of a window, always in this order: shift, rotation, gains, noise.
+    const int delta = max_shift_ > 0 ? int(rng_.below(std::uint64_t(2 * max_shift_ + 1))) - max_shift_ : 0;
+    const std::size_t first = shifted_start(s, win, l.t, delta);
+    window_ = s.aligned->emg.block(Eigen::Index(first), 0, l.t, c).transpose();
+    if (o_.electrode_shift > 0) {
+      const double turn = rng_.uniform(-o_.electrode_shift, o_.electrode_shift);
+      rotate_rings(window_, ring_layout(s.layout, c, s.source), turn, rotated_);
+      window_.swap(rotated_);
+    }
+    if (o_.gain_sd > 0)
+      for (int ch = 0; ch < c; ++ch) window_.row(ch) *= float(std::exp(o_.gain_sd * rng_.normal()));
+    if (o_.noise_snr_db != 0) {
+      const double ratio = std::pow(10.0, -o_.noise_snr_db / 20.0);
+      for (int ch = 0; ch < c; ++ch) {
+        const double mean = window_.row(ch).cast<double>().mean();
+        const double rms = std::sqrt((window_.row(ch).cast<double>().array() - mean).square().mean());
+        const double sd = rms * ratio;
+        for (int t = 0; t < l.t; ++t) window_(ch, t) += float(sd * rng_.normal());
+      }
+    }
+    emg.middleCols(l.first(n), l.t) = window_;
+    if (s.aligned->wrist.rows() > 0) quat.middleCols(l.first(n), l.t) = s.aligned->wrist.block(Eigen::Index(first), 0, l.t, 4).transpose();
+  }
+}
+
+}  // namespace midhmi::train

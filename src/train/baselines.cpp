@@ -1,0 +1,63 @@
+#include "midhmi/train/baselines.hpp"
+
+#include <map>
+
+#include "midhmi/core/error.hpp"
+#include "midhmi/signal/classifiers/make_classifier.hpp"
+#include "midhmi/signal/classifiers/standardised_classifier.hpp"
+#include "midhmi/signal/metrics.hpp"
+
+namespace midhmi::train {
+
+FeatureRows feature_rows(const std::vector<SessionData>& split, const signal::WindowSamples& samples,
+                         const signal::FeatureExtractor& features) {
+  const auto windows = all_windows(split);
+  FeatureRows f;
+  if (windows.empty()) return f;
+  const int c = windows.front().session->aligned->channels();
+  f.x.resize(Eigen::Index(windows.size()), features.size(c));
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    const SessionData& s = *windows[i].session;
+    const signal::Window& w = s.windows[windows[i].window];
+    const auto block = s.aligned->emg.block(Eigen::Index(w.first), 0, samples.length, c).transpose();
+    f.x.row(Eigen::Index(i)) = features.extract(block.cast<double>()).transpose();
+    f.y.push_back(w.gesture);
+  }
+  return f;
+}
+
+nlohmann::json classical_baselines(const Dataset& d, const std::vector<SessionData>& scored, const BaselineOptions& o) {
+  const signal::FeatureExtractor fx(o.features, o.thresholds);
+  const FeatureRows train = feature_rows(d.train, d.samples, fx);
+  if (train.y.empty()) throw InputError("baselines: no training window");
+  const FeatureRows test = feature_rows(scored, d.samples, fx);
+  const auto windows = all_windows(scored);
+  const int classes = int(d.classes.size());
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& name : o.classifiers) {
+    signal::StandardisedClassifier clf(signal::make_classifier(name));
+    clf.fit(train.x, train.y, classes);
+    std::vector<int> predicted(test.y.size());
+    for (Eigen::Index i = 0; i < test.x.rows(); ++i) predicted[std::size_t(i)] = clf.predict(test.x.row(i).transpose());
+    nlohmann::json r = {{"windows", test.y.size()}};
+    if (!test.y.empty()) {
+      r["CA"] = signal::classification_accuracy(test.y, predicted);
+      r["macro_F1"] = signal::macro_f1(signal::confusion_matrix(test.y, predicted, classes));
+      std::map<std::string, std::pair<long, long>> per;
+      std::vector<std::string> order;
+      for (std::size_t i = 0; i < windows.size(); ++i) {
+        const std::string& source = windows[i].session->source;
+        if (!per.count(source)) order.push_back(source);
+        per[source].first += predicted[i] == test.y[i];
+        ++per[source].second;
+      }
+      nlohmann::json by = nlohmann::json::object();
+      for (const auto& s : order) by[s] = {{"CA", double(per[s].first) / double(per[s].second)}, {"windows", per[s].second}};
+      r["per_recording"] = by;
+    }
+    out[name] = r;
+  }
+  return out;
+}
+
+}  // namespace midhmi::train

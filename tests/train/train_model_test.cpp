@@ -1,0 +1,88 @@
+// train_model() in process: the normalisation method recorded in the
+// metadata (percentiles keep one artefact from setting a channel's range),
+// and LDA and the random forest scored on the same test windows as the
+// network, in the metrics.
+#include <gtest/gtest.h>
+
+#include "midhmi/models/model_file.hpp"
+#include "midhmi/train/train_model.hpp"
+#include "midhmi_test.hpp"
+#include "synthetic_recordings.hpp"
+
+namespace midhmi::train {
+namespace {
+
+using synthetic::active_channel_recording;
+using synthetic::Segment;
+
+const std::vector<std::string> kNames = {"Re", "A", "B"};
+const std::vector<Segment> kSegments = {{0, 2}, {1, 2}, {0, 2}, {2, 2}, {0, 2}, {1, 2}, {0, 2}, {2, 2}};
+
+TrainConfig small_config() {
+  TrainConfig c;
+  c.fusion = models::AdfFusion::emg_only;
+  c.kernel = 3;
+  c.fe_blocks = 1;
+  c.hidden = 16;
+  c.timing = {0.2, 0.1};
+  c.train_force = c.train_stationarity = false;
+  c.adf.optimiser.epochs = 2;
+  c.threads = 1;
+  return c;
+}
+
+TrainData data_with_artefact() {
+  TrainData d;
+  io::Recording r = active_channel_recording(kSegments, kNames, 3, 100.0, 1, "s1");
+  r.emg->data(500, 1) = 1e5f;  // one artefact
+  d.train.recordings = {r};
+  d.train.sources = {"s1.h5"};
+  d.test.recordings = {active_channel_recording(kSegments, kNames, 3, 100.0, 2, "s2")};
+  d.test.sources = {"s2.h5"};
+  return d;
+}
+
+TEST(TrainModel, TheNormalisationMethodIsRecordedAndPercentilesIgnoreAnArtefact) {
+  const TrainData d = data_with_artefact();
+  TrainConfig c = small_config();
+  c.baselines = false;
+  TrainedModel minmax = train_model(d, c);
+  EXPECT_EQ(minmax.metadata.extra.at("normalisation").at("emg"), "min-max");
+  c.norm_low_quantile = 0.001;
+  c.norm_high_quantile = 0.999;
+  TrainedModel robust = train_model(d, c);
+  const auto& n = robust.metadata.extra.at("normalisation");
+  EXPECT_EQ(n.at("emg"), "percentiles");
+  EXPECT_DOUBLE_EQ(n.at("quantiles").at(0).get<double>(), 0.001);
+  EXPECT_DOUBLE_EQ(n.at("quantiles").at(1).get<double>(), 0.999);
+  EXPECT_EQ(n.at("settling_samples"), 0);  // 100 Hz: no filters
+  const auto range = [](TrainedModel& m) {
+    const auto& e = m.adf->state_dict().at("adf.norm.emg_max");
+    return double(e.tensor->value[1]);
+  };
+  EXPECT_EQ(range(minmax), 1e5);
+  EXPECT_LT(range(robust), 200.0);  // the channel's sEMG, 2-60 uV of noise
+  // The file loads as every model file does (the contract's buffers keep their meaning).
+  test::TempDir dir("normalisation");
+  robust.write(dir / "m.safetensors");
+  const auto loaded = models::Model<float>::load(dir / "m.safetensors");
+  EXPECT_EQ(loaded.metadata().extra.at("normalisation").at("emg"), "percentiles");
+}
+
+TEST(TrainModel, TheBaselinesAreScoredOnTheSameTestWindows) {
+  const TrainData d = data_with_artefact();
+  TrainConfig c = small_config();
+  const TrainedModel m = train_model(d, c);
+  ASSERT_TRUE(m.metrics.contains("baselines"));
+  for (const char* name : {"LDA", "RF"}) {
+    const auto& b = m.metrics.at("baselines").at(name);
+    EXPECT_EQ(b.at("windows"), m.metrics.at("gesture").at("windows")) << name;
+    EXPECT_GT(b.at("CA").get<double>(), 0.9) << name;  // the active channel is easy for them too
+    EXPECT_EQ(b.at("per_recording").at("s2.h5").at("windows"), b.at("windows"));
+  }
+  c.baselines = false;
+  EXPECT_FALSE(train_model(d, c).metrics.contains("baselines"));
+}
+
+}  // namespace
+}  // namespace midhmi::train
