@@ -16,4 +16,6 @@ int run_serve(int argc, char** argv);
 int run_report(int argc, char** argv);
 int run_demo(int argc, char** argv);
 int run_eval_ablation(int argc, char** argv);
+int run_eval_transfer(int argc, char** argv);
+int run_eval_force(int argc, char** argv);
 }  // namespace midhmi::cli

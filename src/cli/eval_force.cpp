@@ -1,0 +1,84 @@
+// midhmi eval-force: MCF-Net emg_only against ridge regression on real MYO
+// recordings with a grip-force sensor, leaving one squeeze out within each
+// recording (docs/evaluation.md).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "training_data.hpp"
+#include "midhmi/core/statistics.hpp"
+#include "midhmi/eval/force_evaluation.hpp"
+
+namespace midhmi::cli {
+
+int run_eval_force(int argc, char** argv) {
+  Args args("eval-force",
+            "Grasp force on real recordings (e.g. ../shared/data/myo-grip-force): within each recording, every squeeze in "
+            "turn is left out; MCF-Net emg_only trains on the others (--force-epochs, the window and sizes of the training "
+            "options) and runs over the left-out squeeze as one sequence; ridge regression on per-channel amplitude "
+            "features of the same windows beside it. R2 and RMSE of the window-mean force, per fold and their medians.");
+  args.required("data", "DIR", "a folder of recording_*.csv (t, emg0..emg7 at 200 Hz, force_n or force_adc)")
+      .option("features", "GROUP", "ridge's per-channel features (RMS, MAV, WL, HTD, ...)", "RMS")
+      .option("ridge-alpha", "A", "ridge's regularisation on z-scored features", "1")
+      .option("on-fraction", "F", "a squeeze: force above this fraction of the recording's maximum", "0.1")
+      .flag("per-fold", "also print every fold (recording,squeeze,windows,R2 MCF-Net,RMSE MCF-Net,R2 ridge,RMSE ridge,unit)");
+  add_training_options(args);
+  if (!args.parse(argc, argv, std::cout)) return 0;
+  eval::ForceSetup s;
+  s.config = training_config(args);
+  s.features = args.get("features");
+  s.ridge_alpha = args.get_double("ridge-alpha");
+  eval::SqueezeOptions so;
+  so.on_fraction = args.get_double("on-fraction");
+  if (!(so.on_fraction > 0 && so.on_fraction < 1)) throw UsageError("--on-fraction must lie in (0, 1)");
+  const auto recordings = eval::read_grip_force(args.get("data"), so);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto folds = eval::run_force_evaluation(recordings, s, [](const eval::ForceFold& f) {
+    std::fprintf(stderr, "midhmi eval-force: %s squeeze %d: R2 MCF-Net %.3f, ridge %.3f\n", f.recording.c_str(), f.squeeze,
+                 f.r2_net, f.r2_ridge);
+  });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::map<std::string, std::vector<const eval::ForceFold*>> by;
+  std::vector<std::string> order;
+  for (const auto& f : folds) {
+    if (!by.count(f.recording)) order.push_back(f.recording);
+    by[f.recording].push_back(&f);
+  }
+  auto med = [](std::vector<double> v) { return median(v); };
+  std::cout << "| recording | squeezes | R2 MCF-Net (median) | R2 ridge (median) | RMSE MCF-Net (median) | RMSE ridge (median) | unit |\n"
+               "|---|---:|---:|---:|---:|---:|---|\n";
+  std::vector<double> all_net, all_ridge;
+  for (const auto& name : order) {
+    std::vector<double> rn, rr, en, er;
+    for (const auto* f : by[name]) {
+      rn.push_back(f->r2_net);
+      rr.push_back(f->r2_ridge);
+      en.push_back(f->rmse_net);
+      er.push_back(f->rmse_ridge);
+      all_net.push_back(f->r2_net);
+      all_ridge.push_back(f->r2_ridge);
+    }
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "| %s | %zu | %.3f | %.3f | %.2f | %.2f | %s |\n", name.c_str(), rn.size(), med(rn), med(rr),
+                  med(en), med(er), by[name].front()->unit.c_str());
+    std::cout << buf;
+  }
+  long net_wins = 0;
+  for (std::size_t i = 0; i < all_net.size(); ++i) net_wins += all_net[i] > all_ridge[i];
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "| **all folds** | %zu | **%.3f** | **%.3f** | | | |\n", all_net.size(), med(all_net), med(all_ridge));
+  std::cout << buf << "\nMCF-Net's R2 above ridge's in " << net_wins << " of " << all_net.size() << " folds.\n";
+  if (args.has("per-fold")) {
+    std::cout << "\n";
+    for (const auto& f : folds)
+      std::cout << f.recording << "," << f.squeeze << "," << f.windows << "," << f.r2_net << "," << f.rmse_net << "," << f.r2_ridge
+                << "," << f.rmse_ridge << "," << f.unit << "\n";
+  }
+  std::cerr << "midhmi eval-force: " << folds.size() << " folds in " << int(seconds) << " s\n";
+  return 0;
+}
+
+}  // namespace midhmi::cli

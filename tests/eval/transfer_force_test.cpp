@@ -1,0 +1,80 @@
+// The pieces of the transfer and force evaluations: the first cycle of a
+// session, and the squeezes of a grip-force recording (on the real data
+// where ../shared/data holds it).
+#include <gtest/gtest.h>
+
+#include "midhmi/core/error.hpp"
+#include "midhmi/eval/force_evaluation.hpp"
+#include "midhmi/eval/transfer_evaluation.hpp"
+#include "midhmi/io/myo_dataset.hpp"
+#include "midhmi_test.hpp"
+
+namespace midhmi::eval {
+namespace {
+
+TEST(Transfer, TheFirstCycleIsTheFirstRepetitionsAndTheirSamples) {
+  io::Recording r;
+  r.subject = "S";
+  r.session = "training0";
+  io::EmgStream e;
+  e.rate_hz = 10;
+  for (int k = 0; k < 100; ++k) e.t.push_back(0.1 * k);
+  e.data = io::Rows<float>::Zero(100, 2);
+  r.emg = e;
+  io::LabelStream l;
+  l.names = {"a", "b"};
+  for (int i = 0; i < 5; ++i) {
+    l.t_start.push_back(2.0 * i);
+    l.t_end.push_back(2.0 * i + 1.5);
+    l.gesture.push_back(i % 2);
+  }
+  r.labels = l;
+  const io::Recording c = first_repetitions(r, 3);
+  EXPECT_EQ(c.labels->size(), 3u);
+  EXPECT_EQ(c.labels->names, l.names);
+  EXPECT_DOUBLE_EQ(c.labels->t_end.back(), 5.5);
+  EXPECT_EQ(c.emg->size(), 55u);  // samples before 5.5 s
+  EXPECT_EQ(c.emg->data.rows(), 55);
+  EXPECT_THROW(first_repetitions(r, 6), InputError);
+}
+
+TEST(Force, SqueezesAreTheMergedRunsAboveTheThreshold) {
+  io::ForceStream f;
+  f.rate_hz = 10;
+  // 0..1 s off, 1..4 s on with a 0.5 s dip (merged), a 0.3 s blip at 5.5 s (too short), 7.5..9.5 s on.
+  for (int k = 0; k < 100; ++k) {
+    const double t = 0.1 * k;
+    const bool on = (t >= 1 && t < 4 && !(t >= 2 && t < 2.5)) || (t >= 5.5 && t < 5.75) || (t >= 7.5 && t < 9.45);
+    f.t.push_back(t);
+    f.value.push_back(on ? 10.0 : 0.2);
+  }
+  const auto s = squeezes_of(f, {0.1, 1.0, 1.0});
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_NEAR(s[0].first, 1.0, 1e-9);
+  EXPECT_NEAR(s[0].second, 4.0, 1e-9);
+  EXPECT_NEAR(s[1].first, 7.5, 1e-9);
+  EXPECT_NEAR(s[1].second, 9.5, 1e-9);
+}
+
+TEST(Force, TheGripForceRecordingsHaveTheirSqueezes) {
+  const auto dir = test::shared_data_dir() / "myo-grip-force";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no " << dir << " (the MYO grip-force recordings)";
+  const auto recordings = read_grip_force(dir);
+  ASSERT_EQ(recordings.size(), 12u);
+  EXPECT_EQ(recordings.front().name, "recording_v2.csv");  // natural order
+  int newtons = 0;
+  for (const auto& g : recordings) {
+    EXPECT_GE(g.squeezes.size(), 3u) << g.name;
+    EXPECT_EQ(g.recording.emg->channels(), 8);
+    newtons += g.unit == "N";
+  }
+  EXPECT_EQ(newtons, 6);
+  for (const auto& g : recordings) {
+    if (g.name == "recording_v10.csv") {
+      EXPECT_EQ(g.squeezes.size(), 6u);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace midhmi::eval
