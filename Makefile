@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps test-deps configure build test demo default-models bench clean
+.PHONY: all deps test-deps configure build test demo default-models pretrained-myo bench clean
 
 all: build
 
@@ -33,6 +33,12 @@ demo: build
 # Rebuilds models/default-*.safetensors bit for bit (docs/models.md).
 default-models: build
 	scripts/train-default-models.sh $(BUILD) models
+
+# Pre-trained MYO gesture models from the Myo Armband Dataset's pre-training
+# group, bit for bit (docs/training.md). Never committed: the data are GPL-3.0.
+PRETRAINED ?= $(BUILD)/pretrained
+pretrained-myo: build
+	scripts/pretrain-myo.sh $(BUILD) $(PRETRAINED)
 
 bench: build
 	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b --benchmark_min_time=0.2; done

@@ -99,6 +99,10 @@ void add_training_options(Args& args) {
       .option("q-offset", "W,X,Y,Z", "world_q_imuworld from `midhmi calibrate`, written to the model", "1,0,0,0")
       .option("norm-percentiles", "LO,HI", "norm.emg_min / emg_max: these percentiles of each channel's training sEMG "
               "(0,100: the minimum and maximum)", "0,100")
+      .option("align-to", "MODEL.safetensors", "turn each training recording's electrodes to the ring rotation under which "
+              "this model recognises it best (training on many people)")
+      .flag("normalise-per-recording", "map each training recording's own range onto the split's (training on many "
+            "people for a model that is adapted to each new user)")
       .option("augment-gain", "SD", "augmentation: each channel's gain exp(N(0, SD)) per window (0: off)", "0")
       .option("augment-noise-snr", "DB", "augmentation: white noise at this SNR per channel and window (default: off)")
       .option("augment-shift", "SECONDS", "augmentation: windows shifted by up to +-SECONDS (0: off)", "0")
@@ -141,6 +145,8 @@ train::TrainConfig training_config(const Args& args) {
   const auto norm = parse_percentiles(args.get("norm-percentiles"));
   c.norm_low_quantile = norm.first;
   c.norm_high_quantile = norm.second;
+  c.per_recording_range = args.has("normalise-per-recording");
+  if (args.has("align-to")) c.align_to = train::ParentModel::read(args.get("align-to"));
   c.adf.augment.gain_sd = args.get_double("augment-gain");
   c.adf.augment.noise_snr_db = args.has("augment-noise-snr") ? args.get_double("augment-noise-snr") : 0.0;
   c.adf.augment.shift_s = args.get_double("augment-shift");
@@ -156,7 +162,9 @@ train::TrainConfig training_config(const Args& args) {
 
 
 void add_adaptation_options(Args& args) {
-  args.flag("keep-normalisation", "with a parent model: keep the parent's norm.emg_min / emg_max (default: fit them on --train)")
+  args.flag("no-align-electrodes", "with a parent model: do not turn its electrodes to the rotation (for ring layouts) "
+            "under which it recognises the new training windows best")
+      .flag("keep-normalisation", "with a parent model: keep the parent's norm.emg_min / emg_max (default: fit them on --train)")
       .option("adapt", "all|head|slow", "with a parent model: adapt every tensor alike, only the head (feature extractors frozen), "
               "or the feature extractors at --feature-lr-scale of the rate", "all")
       .option("feature-lr-scale", "F", "with --adapt slow: the feature extractors' learning rate relative to --lr", "0.1");
@@ -174,7 +182,7 @@ void apply_parent(const Args& args, train::TrainConfig& c, train::ParentModel pa
   const double slow = args.get_double("feature-lr-scale");
   if (!(slow > 0 && slow <= 1)) throw UsageError("--feature-lr-scale must lie in (0, 1]");
   c.adf.feature_lr_scale = c.mcf.feature_lr_scale = adapt == "all" ? 1.0 : adapt == "head" ? 0.0 : slow;
-  c.init = train::InitOptions{std::move(parent), args.has("keep-normalisation")};
+  c.init = train::InitOptions{std::move(parent), args.has("keep-normalisation"), !args.has("no-align-electrodes")};
 }
 
 void add_window_options(Args& args) {

@@ -85,6 +85,21 @@ Dataset build_dataset(const std::vector<const io::Recording*>& train, const std:
   signal::EmgRangeOptions range = o.range;
   range.skip_samples = std::size_t(o.align.preprocessing.settling_samples());
   d.range = signal::fit_emg_range(fit_on, range);
+  if (o.per_recording_range) {
+    // A session's own range onto the split's; its validation tails share the mapped session.
+    for (auto& s : d.train) {
+      const std::shared_ptr<const signal::AlignedSession> original = s.aligned;
+      const signal::EmgRange own = signal::fit_emg_range({original.get()}, range);
+      auto mapped = std::make_shared<signal::AlignedSession>(*original);
+      for (Eigen::Index c = 0; c < mapped->emg.cols(); ++c) {
+        const double gain = (d.range.max[c] - d.range.min[c]) / (own.max[c] - own.min[c]);
+        mapped->emg.col(c) = ((mapped->emg.col(c).cast<double>().array() - own.min[c]) * gain + d.range.min[c]).cast<float>().matrix();
+      }
+      s.aligned = mapped;
+      for (auto& v : d.validation)
+        if (v.aligned == original) v.aligned = mapped;
+    }
+  }
   if (all_windows(d.train).empty()) throw InputError("the training recordings hold no complete labelled window");
   return d;
 }

@@ -9,6 +9,7 @@
 #include "midhmi/core/natural_order.hpp"
 #include "midhmi/core/sha256.hpp"
 #include "midhmi/core/version.hpp"
+#include "midhmi/train/electrode_rotation.hpp"
 #include "midhmi/train/export.hpp"
 #include "midhmi/core/random.hpp"
 #include "midhmi/signal/dataset_split.hpp"
@@ -145,6 +146,7 @@ json force_metrics(McfNetTrain<float>& net, const Dataset& d, const std::vector<
 json normalisation_json(const TrainConfig& c, int settling, bool parents) {
   json j = {{"emg", c.norm_low_quantile > 0 || c.norm_high_quantile < 1 ? "percentiles" : "min-max"}};
   if (j["emg"] == "percentiles") j["quantiles"] = {c.norm_low_quantile, c.norm_high_quantile};
+  if (c.per_recording_range) j["training_per_recording"] = true;
   j["settling_samples"] = settling;
   if (parents) j["from"] = "the parent model";
   return j;
@@ -155,6 +157,50 @@ json normalisation_json(const TrainConfig& c, int settling, bool parents) {
 template <class Net>
 void init_from_parent(Net& net, const std::string& prefix, const ParentModel& parent) {
   read_tensors(parent.file, net.state_dict(prefix));
+}
+
+// The ring rotation (in electrodes) under which the parent's ADF-Net, with
+// the new recordings' normalisation, classifies their training windows
+// best; -1 when the recordings have no common ring layout.
+struct Rotation {
+  int steps = -1;
+  double ca = 0, unturned_ca = 0;
+};
+
+Rotation best_rotation(AdfNetTrain<float>& net, const std::vector<SessionData>& sessions, const Dataset& d) {
+  Rotation best;
+  if (sessions.empty()) return best;
+  RingLayout rings;
+  try {
+    rings = ring_layout(sessions.front().layout, d.channels, sessions.front().source);
+    for (const auto& s : sessions)
+      if (s.layout != sessions.front().layout) return best;
+  } catch (const InputError&) {
+    return best;
+  }
+  const StateDict<float> state = net.state_dict();
+  std::vector<Vec<float>> original;
+  for (const auto& e : state.entries())
+    if (e.tensor) original.push_back(e.tensor->value);
+  auto restore = [&] {
+    std::size_t i = 0;
+    for (const auto& e : state.entries())
+      if (e.tensor) e.tensor->value = original[i++];
+  };
+  const auto windows = all_windows(sessions);
+  for (int r = 0; r < rings.columns; ++r) {
+    restore();
+    permute_emg_channels(state, "adf", d.channels, ring_rotation(rings, r));
+    net.set_emg_range(d.range.min.cast<float>(), d.range.max.cast<float>());
+    const auto predicted = predict_adf(net, windows, d.samples);
+    long right = 0;
+    for (std::size_t i = 0; i < windows.size(); ++i) right += predicted[i] == windows[i].session->windows[windows[i].window].gesture;
+    const double ca = double(right) / double(std::max<std::size_t>(1, windows.size()));
+    if (r == 0) best.unturned_ca = ca;
+    if (ca > best.ca || best.steps < 0) best = {r, ca, best.unturned_ca};
+  }
+  restore();
+  return best;
 }
 
 }  // namespace
@@ -221,6 +267,7 @@ Dataset build_training_dataset(const TrainData& data, const TrainConfig& c, bool
   dopt.timing = c.timing;
   dopt.range.low_quantile = c.norm_low_quantile;
   dopt.range.high_quantile = c.norm_high_quantile;
+  dopt.per_recording_range = c.per_recording_range;
   std::vector<std::string> sources;
   for (const RecordingSet* set : {&data.train, &data.validation, &data.test})
     for (std::size_t i = 0; i < set->recordings.size(); ++i) sources.push_back(name_of(*set, i));
@@ -274,7 +321,32 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
         with_force = false;
       }
 
-  Dataset d = build_training_dataset(data, c, with_force);
+  // Many people wear an armband each their own way: with a reference model,
+  // every training recording's channels are first turned to the ring
+  // rotation under which the reference recognises it best.
+  TrainData turned_data;
+  json alignment;
+  if (c.align_to) {
+    const Dataset probe = build_training_dataset(data, c, with_force);
+    AdfNetTrain<float> reference(models::AdfConfig::from_json(c.align_to->metadata.networks.at("adf"), "adf"), 1);
+    if (reference.config().emg_channels != probe.channels)
+      throw InputError(c.align_to->name + ": the reference reads " + std::to_string(reference.config().emg_channels) +
+                       " sEMG channels, the recordings have " + std::to_string(probe.channels));
+    read_tensors(c.align_to->file, reference.state_dict());
+    turned_data = data;
+    json steps = json::array();
+    for (std::size_t i = 0; i < probe.train.size(); ++i) {
+      const Rotation r = best_rotation(reference, {probe.train[i]}, probe);
+      steps.push_back(std::max(0, r.steps));
+      if (r.steps <= 0) continue;
+      io::EmgStream& e = *turned_data.train.recordings[i].emg;
+      const io::Rows<float> u = e.data;
+      const auto perm = ring_rotation(ring_layout(e.layout, e.channels(), ""), r.steps);
+      for (std::size_t k = 0; k < perm.size(); ++k) e.data.col(perm[k]) = u.col(Eigen::Index(k));
+    }
+    alignment = {{"file", c.align_to->name}, {"sha256", c.align_to->sha256}, {"electrode_rotations", steps}};
+  }
+  Dataset d = build_training_dataset(c.align_to ? turned_data : data, c, with_force);
   if (parent && c.init->keep_normalisation) {
     const auto lo = parent->file.values<double>("adf.norm.emg_min"), hi = parent->file.values<double>("adf.norm.emg_max");
     if (Eigen::Index(lo.size()) != d.range.min.size() || Eigen::Index(hi.size()) != d.range.max.size())
@@ -302,6 +374,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
                      {"validation", tail_validation ? "tails of the training segments" : "recordings"},
                      {"window_s", {c.timing.length_s, c.timing.step_s}},
                      {"networks", json::object()}};
+  if (c.align_to) provenance["aligned_to"] = alignment;
   if (parent)
     provenance["parent"] = {{"file", parent->name},
                             {"sha256", parent->sha256},
@@ -335,9 +408,39 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
     adf_cfg.reduction = from_file.reduction;
   }
   adf_cfg.validate();
-  out.adf = std::make_unique<AdfNetTrain<float>>(adf_cfg, seeds.next(), c.adf.dropout);
-  if (parent) init_from_parent(*out.adf, "adf", *parent);
-  const NetworkReport adf_rep = train_adf(*out.adf, d, c.adf, pool, seeds.next(), progress);
+  const std::uint64_t adf_seed = seeds.next(), adf_train_seed = seeds.next();
+  auto adf_from = [&](int steps) {
+    auto net = std::make_unique<AdfNetTrain<float>>(adf_cfg, adf_seed, c.adf.dropout);
+    if (parent) init_from_parent(*net, "adf", *parent);
+    if (steps > 0) permute_emg_channels(net->state_dict(), "adf", d.channels, ring_rotation(ring_layout(d.train.front().layout, d.channels, ""), steps));
+    return net;
+  };
+  out.adf = adf_from(0);
+  Rotation rotation;
+  // With the parent's normalisation kept, its range belongs to its own channel
+  // order: the electrodes stay as they are.
+  if (parent && c.init->align_electrodes && !c.init->keep_normalisation) rotation = best_rotation(*out.adf, d.train, d);
+  NetworkReport adf_rep = train_adf(*out.adf, d, c.adf, pool, adf_train_seed, progress);
+  if (rotation.steps > 0) {
+    // The parent turned as the new windows suggest, adapted the same way:
+    // kept when it validates better than the parent as it was.
+    auto turned = adf_from(rotation.steps);
+    const NetworkReport turned_rep = train_adf(*turned, d, c.adf, pool, adf_train_seed, progress);
+    const bool better = turned_rep.best_val_metric > adf_rep.best_val_metric;
+    note("the parent's electrodes turned by " + std::to_string(rotation.steps) + " around the arm: validation CA " +
+         std::to_string(turned_rep.best_val_metric) + " against " + std::to_string(adf_rep.best_val_metric) + " unturned" +
+         (better ? " (kept)" : " (not kept)"));
+    if (better) {
+      out.adf = std::move(turned);
+      adf_rep.best_epoch = turned_rep.best_epoch;
+      adf_rep.best_val_metric = turned_rep.best_val_metric;
+      adf_rep.seconds += turned_rep.seconds;
+    } else {
+      adf_rep.seconds += turned_rep.seconds;
+      rotation.steps = 0;
+    }
+  }
+  if (parent && rotation.steps >= 0) provenance["parent"]["electrode_rotation"] = rotation.steps;
   provenance["networks"]["adf"] = network_json(adf_rep, "CA");
   seconds["adf"] = adf_rep.seconds;  // in the metrics only: the file stays the same bit for bit
   out.metadata.networks["adf"] = adf_cfg.to_json();
@@ -374,6 +477,9 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
       }
       auto net = std::make_unique<McfNetTrain<float>>(cfg, net_seed);
       if (from_parent) init_from_parent(*net, "mcf." + name, *parent);
+      if (from_parent && rotation.steps > 0)
+        permute_emg_channels(net->state_dict("mcf." + name), "mcf." + name, d.channels,
+                             ring_rotation(ring_layout(d.train.front().layout, d.channels, ""), rotation.steps));
       McfTrainOptions mo = c.mcf;
       if (!from_parent) mo.feature_lr_scale = 1.0;  // a network trained afresh learns everything
       const NetworkReport rep = train_mcf(*net, d, int(g), mo, pool, train_seed, progress);

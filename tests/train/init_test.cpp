@@ -157,6 +157,33 @@ TEST_F(Init, TheProvenanceNamesTheParentAndTheFileLoadsInTheDecoder) {
   EXPECT_GT(outputs, 10);
 }
 
+// The parent's person wearing the ring turned by one electrode: the parent
+// is turned to match before it adapts (the rotation is in the provenance);
+// worn as before, it stays as it is.
+TEST_F(Init, AParentIsTurnedToTheRingRotationOfTheNewUser) {
+  io::Recording person = active_channel_recording(kSegments, kNames, 3, 100.0, 1);
+  person.emg->layout = "1x3";
+  TrainConfig pc = small_config();
+  pc.adf.optimiser.epochs = 8;
+  train_model(data_of(person, "p.h5"), pc).write(dir.path() / "ring.safetensors");
+  io::Recording turned = person;  // channel i now lies where channel i + 1 lay
+  for (int c = 0; c < 3; ++c) turned.emg->data.col(c) = person.emg->data.col((c + 1) % 3);
+  TrainConfig c = small_config();
+  c.adf.optimiser.epochs = 1;
+  c.adf.optimiser.lr = 1e-5;  // the adaptation barely moves: the rotation decides
+  c.init = InitOptions{ParentModel::read(dir.path() / "ring.safetensors"), false};
+  std::vector<std::string> notices;
+  const auto rotation_of = [&](const io::Recording& r) {
+    const TrainedModel m = train_model(data_of(r, "u.h5"), c);
+    notices = m.notices;
+    return m.metadata.extra.at("training").at("parent").value("electrode_rotation", -1);
+  };
+  EXPECT_EQ(rotation_of(turned), 1) << ::testing::PrintToString(notices);
+  EXPECT_EQ(rotation_of(person), 0) << ::testing::PrintToString(notices);
+  c.init->align_electrodes = false;
+  EXPECT_EQ(rotation_of(turned), -1);  // not asked: no rotation recorded
+}
+
 TEST_F(Init, DataThatDoesNotFitTheParentIsRefusedByName) {
   TrainConfig c = small_config();
   c.init = init();

@@ -19,6 +19,12 @@ struct DatasetOptions {
   signal::WindowTiming timing;            ///< 75 ms / 37.5 ms
   bool exclude_straddling = true;         ///< leave out windows across a label change (training labels stay clean)
   signal::EmgRangeOptions range;          ///< min/max or percentiles; the filters' settling is always left out
+  /// Each training session's sEMG mapped by an affine map per channel so
+  /// that its own range (the same quantiles) becomes the training split's:
+  /// every person of a many-person training set then reaches the network
+  /// normalised by their own range, as a new user's data will be when the
+  /// model is adapted to them (the normalisation is refitted there).
+  bool per_recording_range = false;
 };
 
 struct SessionData {

@@ -37,6 +37,13 @@ struct InitOptions {
   /// false (default): the normalisation is fitted on the new training
   /// recordings; true: the parent's norm.emg_min / emg_max are kept.
   bool keep_normalisation = false;
+  /// For ring layouts ("1x8", "4x16"): the parent's sEMG channels turned
+  /// first by the rotation under which it recognises the new training
+  /// windows best (an armband worn turned against the parent's people);
+  /// the turned parent is adapted beside the unturned one and kept when it
+  /// validates better. Not with keep_normalisation (the parent's range
+  /// belongs to its own channel order).
+  bool align_electrodes = true;
 };
 
 struct TrainConfig {
@@ -56,6 +63,7 @@ struct TrainConfig {
   /// norm.emg_min / emg_max: these quantiles of the training sEMG per
   /// channel (0, 1: the minimum and maximum), recorded in the metadata.
   double norm_low_quantile = 0.0, norm_high_quantile = 1.0;
+  bool per_recording_range = false;                    ///< DatasetOptions::per_recording_range (training on many people)
 
   // What to train, and how.
   bool train_force = true;                             ///< MCF-Nets, when the recordings have force
@@ -66,6 +74,10 @@ struct TrainConfig {
   std::uint64_t seed = 1;
   int threads = 1;
   std::optional<InitOptions> init;                     ///< start from a parent model (its architecture, its weights)
+  /// Training on many people: each training recording's electrodes turned
+  /// first to the ring rotation under which this model's ADF-Net
+  /// recognises it best (the recordings' layout), recorded in the provenance.
+  std::optional<ParentModel> align_to;
   bool baselines = true;                               ///< LDA and the random forest on the same windows, in the metrics
   BaselineOptions baseline;
 
