@@ -18,4 +18,6 @@ int run_demo(int argc, char** argv);
 int run_eval_ablation(int argc, char** argv);
 int run_eval_transfer(int argc, char** argv);
 int run_eval_force(int argc, char** argv);
+int run_eval_online(int argc, char** argv);
+int run_keygen(int argc, char** argv);
 }  // namespace midhmi::cli

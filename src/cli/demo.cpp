@@ -13,10 +13,12 @@
 #include "commands.hpp"
 #include "sim_options.hpp"
 #include "midhmi/calib/calibration.hpp"
-#include "midhmi/decoder/recording_player.hpp"
+#include "midhmi/core/statistics.hpp"
 #include "midhmi/eval/decode_metrics.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi/models/default_model.hpp"
+#include "midhmi/models/model_file.hpp"
+#include "midhmi/online/recording_player.hpp"
 #include "midhmi/report/page.hpp"
 #include "midhmi/sim/session_simulator.hpp"
 
@@ -25,12 +27,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, std::size_t(p * double(v.size())))];
-}
-
 // The report's table of a decoding, from what the metrics kept of it.
 report::DecodedSession decoded_session(const std::vector<std::string>& classes, const std::vector<eval::DecodedWindow>& kept) {
   report::DecodedSession s;
@@ -38,6 +34,7 @@ report::DecodedSession decoded_session(const std::vector<std::string>& classes, 
   s.classes = classes;
   s.hand_position.resize(Eigen::Index(kept.size()), 3);
   s.hand_orientation.resize(Eigen::Index(kept.size()), 4);
+  s.robot_position.resize(Eigen::Index(kept.size()), 3);
   for (std::size_t i = 0; i < kept.size(); ++i) {
     const eval::DecodedWindow& w = kept[i];
     s.t.push_back(w.t);
@@ -49,6 +46,7 @@ report::DecodedSession decoded_session(const std::vector<std::string>& classes, 
     s.force_estimate.push_back(w.force_estimate);
     s.grip_force.push_back(w.grip_force);
     s.hand_position.row(Eigen::Index(i)) = w.position.transpose();
+    s.robot_position.row(Eigen::Index(i)) = w.target.transpose();
     s.hand_orientation.row(Eigen::Index(i)) << w.orientation.w(), w.orientation.x(), w.orientation.y(), w.orientation.z();
   }
   return s;
@@ -124,14 +122,11 @@ int run_demo(int argc, char** argv) {
             "Simulates a session of a new subject, decodes it with the default model through the live Decoder (sample "
             "by sample), prints the results and writes the report page.");
   args.option("model", "M.safetensors", "the model (default: the shipped default model of the profile)")
-      .option("profile", "midhmi|myo", "64-channel 2 kHz armband, or an 8-channel 200 Hz MYO", "midhmi")
       .option("out", "DIR", "where the report goes (DIR/index.html)", "demo-report")
-      .option("subject", "ID", "the simulated subject (the default models saw subjects 1-4)", "9")
-      .option("seed", "N", "the simulation seed (the default models used 101 and 102)", "909")
-      .option("grasp-s", "SECONDS", "how long each grasp is held", "10")
-      .option("rest-s", "SECONDS", "rest before each grasp", "3")
-      .option("repetitions", "N", "how often each grasp appears", "2")
-      .option("save-recording", "R.h5", "also write the simulated session (e.g. for midhmi decode or report)");
+      .option("subject", "ID", "the simulated subject (the default models saw subjects 1-4)", "9");
+  add_simulation_options(args, {.seed = "909", .grasp_s = "10", .rest_s = "3", .repetitions = "2",
+                                .seed_help = "the simulation seed (the default models used 101 and 102)"});
+  args.option("save-recording", "R.h5", "also write the simulated session (e.g. for midhmi decode or report)");
   add_decoder_options(args);
   if (!args.parse(argc, argv, std::cout)) return 0;
 
@@ -162,7 +157,7 @@ int run_demo(int argc, char** argv) {
   std::vector<eval::DecodedWindow> kept;
   std::vector<double> cost_us;
   Clock::time_point resumed = Clock::now();
-  decoder::play_recording(
+  online::play_recording(
       d, r,
       [&](const DecoderOutput& o) {
         // The decoder's work since the last output: the pushes of this window step.
@@ -177,18 +172,18 @@ int run_demo(int argc, char** argv) {
   // The other position estimator on the same session, for the pose table:
   // Soft-ZUPT (the paper's, the default) drifts where the EKF corrects.
   DecoderOptions other_opt = dopt;
-  other_opt.pose_estimator = dopt.pose_estimator == "ekf" ? "soft-zupt" : "ekf";
+  other_opt.pose_estimator = dopt.pose_estimator == EstimatorKind::ekf ? EstimatorKind::soft_zupt : EstimatorKind::ekf;
   Decoder other = Decoder::from_file(model, other_opt);
   std::vector<eval::DecodedWindow> other_kept;
-  decoder::play_recording(other, r, [&](const DecoderOutput& o) { other_kept.push_back(eval::DecodedWindow::of(o)); },
+  online::play_recording(other, r, [&](const DecoderOutput& o) { other_kept.push_back(eval::DecodedWindow::of(o)); },
                           "simulated session");
   const auto other_metrics = eval::decode_metrics(r, other_kept, d.class_names(), w.length / w.rate_hz);
 
   std::cout << "# midhmi demo: subject " << r.subject << " (simulated, not seen in training), "
             << num(session_s, "%.0f") << " s, " << r.emg->channels() << " sEMG channels at " << num(r.emg->rate_hz, "%.0f")
             << " Hz\n";
-  print_table(std::cout, metrics, d.class_names(), session_s, cost_us, double(w.step) / w.rate_hz, dopt.pose_estimator,
-              other_opt.pose_estimator, other_metrics);
+  print_table(std::cout, metrics, d.class_names(), session_s, cost_us, double(w.step) / w.rate_hz, std::string(to_string(dopt.pose_estimator)),
+              std::string(to_string(other_opt.pose_estimator)), other_metrics);
 
   report::ReportOptions ro;
   ro.title = "midhmi demo: simulated subject " + r.subject;

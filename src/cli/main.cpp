@@ -33,10 +33,12 @@ const std::vector<Command>& commands() {
       {"eval-force", "MCF-Net against ridge regression on real grip-force recordings", midhmi::cli::run_eval_force},
       {"eval-ablation", "ADF-Net fusions and MCF-Net inputs, with and without attention, per subject", midhmi::cli::run_eval_ablation},
       {"eval-pose", "evaluate the pose pipelines on trials with reference positions", midhmi::cli::run_eval_pose},
+      {"eval-online", "what reaches the robot, over simulated people a model never saw", midhmi::cli::run_eval_online},
       {"probe", "decode a raw byte capture (LP-BUS, MYO, armband stream) to CSV", midhmi::cli::run_probe},
       {"train", "train ADF-Net, the MCF-Nets and the stationarity MLP on recordings", midhmi::cli::run_train},
       {"replay", "stream a recording over TCP/UDP as the devices would", midhmi::cli::run_replay},
       {"serve", "the online interface: device streams in, teleop commands out", midhmi::cli::run_serve},
+      {"keygen", "write a new key file for authenticated device streams and commands", midhmi::cli::run_keygen},
       {"report", "write an HTML report (plots) for a decode of a recording", midhmi::cli::run_report},
   };
   return list;

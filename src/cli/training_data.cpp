@@ -7,6 +7,7 @@
 #include "cli_util.hpp"
 #include "input_files.hpp"
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/number_format.hpp"
 #include "midhmi/io/recording_file.hpp"
 
 namespace midhmi::cli {
@@ -49,7 +50,7 @@ void refuse_conflicts(const Args& args, const train::TrainConfig& asked, const t
       throw UsageError("--" + option + " " + given + " conflicts with " + file + ": the parent model has " + theirs +
                        " (the architecture, preprocessing and window come from the parent)");
   };
-  auto num = [](double x) { return number(x); };
+  auto num = [](double x) { return format_number(x); };
   if (args.has("fusion")) refuse("fusion", models::to_string(asked.fusion), models::to_string(parent.fusion));
   if (args.has("no-attention") && parent.attention) refuse("no-attention", "(no attention)", "attention");
   if (args.has("force-fusion") && parent.force_fusion)
@@ -186,8 +187,8 @@ void apply_parent(const Args& args, train::TrainConfig& c, train::ParentModel pa
 }
 
 void add_window_options(Args& args) {
-  args.option("window", "SECONDS", "window length", number(signal::WindowTiming{}.length_s))
-      .option("step", "SECONDS", "window step", number(signal::WindowTiming{}.step_s))
+  args.option("window", "SECONDS", "window length", format_number(signal::WindowTiming{}.length_s))
+      .option("step", "SECONDS", "window step", format_number(signal::WindowTiming{}.step_s))
       .option("preprocessing", "auto|none|FILE.json",
               "sEMG filters (auto: 20-450 Hz band-pass + mains notch at rates >= 1 kHz, none below)", "auto")
       .option("mains", "HZ", "the notch of the automatic preprocessing (50 or 60; 0 for none)", "50")

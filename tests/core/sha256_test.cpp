@@ -1,5 +1,6 @@
-// SHA-256 against the FIPS 180-4 / NIST example vectors, at the padding's
-// block boundaries too.
+// SHA-256 (libsodium behind core/sha256.hpp) against the FIPS 180-4 / NIST
+// example vectors, at the padding's block boundaries too, and of a file
+// read in chunks (more than one 64 KiB chunk).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -35,6 +36,8 @@ TEST(Sha256, OfAFileAndAMissingFile) {
   test::TempDir dir("sha256");
   test::write_file(dir.path() / "abc", "abc");
   EXPECT_EQ(sha256_hex_of_file(dir.path() / "abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  test::write_file(dir.path() / "a", std::string(1000000, 'a'));
+  EXPECT_EQ(sha256_hex_of_file(dir.path() / "a"), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
   EXPECT_THROW(sha256_hex_of_file(dir.path() / "none"), InputError);
 }
 

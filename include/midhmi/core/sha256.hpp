@@ -1,6 +1,7 @@
 #pragma once
 // SHA-256 (FIPS 180-4), for provenance: a model file names the file it was
-// adapted from by its digest.
+// adapted from by its digest. Computed by libsodium, the library's one
+// crypto library (private to libmidhmi_runtime).
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -9,7 +10,7 @@
 
 namespace midhmi {
 
-std::array<std::uint8_t, 32> sha256(std::span<const std::uint8_t> bytes) noexcept;
+std::array<std::uint8_t, 32> sha256(std::span<const std::uint8_t> bytes);
 
 /// The digest as 64 lower-case hexadecimal digits.
 std::string sha256_hex(std::span<const std::uint8_t> bytes);

@@ -1,0 +1,145 @@
+#pragma once
+// One live device stream: a thread that reads the byte source (transport),
+// parses it with the device's driver (the armband stream for the sEMG,
+// LP-BUS for the IMUs), puts each sample on the session clock (the host's,
+// through a ClockMap, or the device's own) and hands the samples to the
+// session's thread through an Inbox.
+//
+// Memory is bounded: the samples wait in two fixed rings (the reader's own,
+// and the one shared through the inbox). When the session falls behind, a
+// reader of a byte stream (TCP, serial, file) stops reading until there is
+// room, so the sender is slowed down by the link's own flow control and
+// nothing is lost; a UDP reader, whose sender cannot be slowed, drops the
+// samples and counts them (ReaderCounters::overflow).
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "midhmi/core/link_key.hpp"
+#include "midhmi/core/ring_buffer.hpp"
+#include "midhmi/drivers/armband_stream.hpp"
+#include "midhmi/drivers/auth_verifier.hpp"
+#include "midhmi/drivers/lpbus_config.hpp"
+#include "midhmi/online/input.hpp"
+#include "midhmi/transport/byte_stream.hpp"
+
+namespace midhmi::online {
+
+/// Host seconds, increasing: the clock the readers stamp arrivals with.
+using HostClock = std::function<double()>;
+/// The steady clock in seconds since this call.
+HostClock steady_host_clock();
+
+/// What the reader threads share with the session's thread. Everything in a
+/// StreamReader marked "under the inbox lock" is guarded by `mutex`.
+struct Inbox {
+  explicit Inbox(HostClock c = steady_host_clock()) : clock(std::move(c)) {}
+  std::mutex mutex;
+  std::condition_variable news;   ///< the session waits on it for samples or a state change
+  std::condition_variable room;   ///< readers wait on it for room in a full queue
+  bool changed = false;           ///< news since the session looked
+  std::vector<std::string> messages;  ///< problems worth one line each
+  HostClock clock;
+  double now() const { return clock(); }
+};
+
+struct ReaderConfig {
+  int emg_channels = 8;
+  double emg_rate_hz = 2000;
+  double max_gap_s = 0.05;     ///< lost sEMG up to this long is concealed; longer is a gap for the Decoder
+  bool device_clock = false;   ///< true: the devices' own timestamps; false: mapped onto the host clock
+  drivers::lpbus::Config lpbus_config;  ///< until the stream sends a GET_CONFIG reply
+  std::size_t reorder_window = 1;       ///< armband frames held back to undo reordering
+  std::size_t queue_samples = 8192;     ///< samples each of the reader's two rings holds
+  std::optional<LinkKey> key;           ///< the link's key: then only frames that verify reach the parsers
+};
+
+struct ReaderCounters {
+  long bytes = 0, frames_ok = 0, frames_bad = 0, bytes_skipped = 0;
+  long lost = 0, duplicates = 0, late = 0, reordered = 0;
+  long unusable = 0;   ///< good frames that do not fit: wrong kind or channel count, fields missing, no layout
+  long samples = 0, concealed = 0, reconnects = 0;
+  long overflow = 0;   ///< samples dropped because the session fell behind (datagram links only)
+  drivers::auth::VerifierCounters auth;  ///< of the link's key (all zero without one)
+  transport::LinkCounters link;          ///< what the endpoint refused or closed
+};
+
+/// Row layout of the samples:
+///   [0] session time, [1] host time its bytes arrived, [2] flag, then values.
+/// sEMG: flag 1 for a concealed sample; values = the channels.
+/// IMU:  flag 1 when the quaternion is there; values = acc xyz, gyro xyz, quat wxyz.
+inline constexpr std::size_t kRowHeader = 3;
+inline constexpr std::size_t kImuRowWidth = kRowHeader + 10;
+using SampleRow = std::vector<double>;
+using SampleRing = RingBuffer<SampleRow>;
+/// The row width of a role's samples.
+std::size_t row_width(StreamRole role, int emg_channels) noexcept;
+
+class StreamReader {
+ public:
+  /// Opens the source (midhmi::Error naming the URL when it cannot be).
+  StreamReader(StreamRole role, const std::string& url, const ReaderConfig& config, Inbox& inbox);
+  ~StreamReader();
+  StreamReader(const StreamReader&) = delete;
+  StreamReader& operator=(const StreamReader&) = delete;
+
+  void start();
+  void stop();
+
+  StreamRole role() const noexcept { return role_; }
+  const std::string& url() const noexcept { return url_; }
+  // Under the inbox lock:
+  SampleRing& incoming() noexcept { return incoming_; }
+  bool ended() const noexcept { return ended_; }          ///< link closed (or file read) and not reopened
+  bool has_data() const noexcept { return has_data_; }    ///< something arrived, ever
+  double last_bytes_at() const noexcept { return last_bytes_at_; }
+  const ReaderCounters& counters() const noexcept { return counters_; }
+
+ private:
+  struct Parsers;
+  void run();
+  std::size_t parse(const std::uint8_t* data, std::size_t n, double arrival);  // the bytes that reached the parsers
+  void parse_plain(const std::uint8_t* data, std::size_t n, double arrival);
+  void finish_parsers(double arrival);
+  void drop_if_nothing_verifies(std::size_t received, std::size_t used);
+  void on_emg_frame(const drivers::armband::FrameView& v, double arrival);
+  void emit_emg(std::uint64_t device_ns, const float* values, bool concealed, double arrival);
+  double* stage();
+  void hand_over();
+  double session_time(double device_s, double arrival, bool observe);
+  void note(const std::string& message);
+
+  StreamRole role_;
+  std::string url_;
+  ReaderConfig config_;
+  Inbox& inbox_;
+  std::unique_ptr<transport::ByteSource> source_;
+  bool drop_when_full_;
+  std::unique_ptr<drivers::auth::Verifier> verifier_;  // the link's, across its connections: none replays another
+  std::unique_ptr<Parsers> parsers_;
+  SampleRing staged_, incoming_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  // Under the inbox lock:
+  bool ended_ = false, has_data_ = false;
+  double last_bytes_at_ = -1;
+  ReaderCounters counters_;
+  // Reader thread only:
+  ReaderCounters retired_;  // of the parsers of earlier connections
+  long samples_ = 0, concealed_ = 0, unusable_ = 0, bytes_ = 0, overflow_ = 0;
+  static constexpr std::size_t kVerified = std::size_t(-1);
+  std::size_t unverified_ = 0;  // bytes of this connection before its first frame that verified; kVerified after it
+  bool link_carried_ = false;   // this connection brought bytes that reached the parsers
+  bool warned_ = false;
+  ReaderCounters snapshot() const noexcept;
+};
+
+}  // namespace midhmi::online
