@@ -6,8 +6,10 @@
 // its commit.
 //
 // Floating-point results depend on the instruction set the library was
-// built for (-march=native), so the number is pinned for one: other
-// machines skip with a message that gives their own number.
+// built for (-march=native), so the number is pinned per instruction set:
+// the default build on the development machine (AVX-512) and its
+// `-DMIDHMI_AVX512=OFF` build (AVX2); other machines skip with a message
+// that gives their own number.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -21,9 +23,12 @@
 namespace midhmi {
 namespace {
 
-// The instruction set the checksum is pinned for.
-constexpr const char* kPinnedFor = "x86-64 AVX2 FMA, no AVX-512";
-constexpr std::uint64_t kPinned = 0x979dd7326f0bea88ull;
+// The instruction sets the checksum is pinned for.
+struct Pin {
+  const char* instruction_set;
+  std::uint64_t checksum;
+};
+constexpr Pin kPins[] = {{"x86-64 AVX2 FMA, no AVX-512", 0xf4384cefd7549884ull}, {"x86-64 AVX-512", 0xe9874c260ed134c0ull}};
 
 std::string instruction_set() {
 #if defined(__x86_64__) && defined(__AVX2__) && defined(__FMA__) && !defined(__AVX512F__)
@@ -78,10 +83,14 @@ TEST(DecodeChecksum, TheDemoSessionDecodesToThePinnedOutputs) {
   });
   std::ostringstream got;
   got << "0x" << std::hex << f.h << " over " << std::dec << n << " outputs";
-  if (instruction_set() != kPinnedFor)
-    GTEST_SKIP() << "the checksum is pinned for " << kPinnedFor << "; this build is for " << instruction_set() << " and gives " << got.str();
+  const Pin* pin = nullptr;
+  for (const Pin& p : kPins)
+    if (instruction_set() == p.instruction_set) pin = &p;
+  if (!pin)
+    GTEST_SKIP() << "the checksum is pinned for " << kPins[0].instruction_set << " and " << kPins[1].instruction_set
+                 << "; this build is for " << instruction_set() << " and gives " << got.str();
   EXPECT_EQ(n, 4932);
-  EXPECT_EQ(f.h, kPinned) << "this build gives " << got.str();
+  EXPECT_EQ(f.h, pin->checksum) << "this build (" << pin->instruction_set << ") gives " << got.str();
 }
 
 }  // namespace
