@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps test-deps configure build test demo default-models bench docs clean
+.PHONY: all deps test-deps configure build test demo default-models pretrained-myo bench docs clean
 
 all: build
 
@@ -40,6 +40,12 @@ default-models: configure
 # The API reference (Doxygen) of the public headers: $(BUILD)/docs/html/index.html.
 docs: deps
 	@scripts/api-docs.sh $(BUILD)/docs
+
+# Pre-trained MYO gesture models from the Myo Armband Dataset's pre-training
+# group, bit for bit (docs/training.md). Never committed: the data are GPL-3.0.
+PRETRAINED ?= $(BUILD)/pretrained
+pretrained-myo: build
+	scripts/pretrain-myo.sh $(BUILD) $(PRETRAINED)
 
 bench: build
 	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b --benchmark_min_time=0.2; done

@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/natural_order.hpp"
+#include "midhmi/core/sha256.hpp"
 #include "midhmi/core/version.hpp"
-#include "midhmi/nn/train/export.hpp"
-#include "midhmi/nn/train/rng.hpp"
+#include "midhmi/train/electrode_rotation.hpp"
+#include "midhmi/train/export.hpp"
+#include "midhmi/core/random.hpp"
 #include "midhmi/signal/dataset_split.hpp"
 #include "midhmi/signal/metrics.hpp"
 #include "midhmi/signal/preprocessing.hpp"
@@ -97,7 +100,7 @@ json per_recording(const std::vector<WindowRef>& windows, const std::vector<int>
   return out;
 }
 
-json gesture_metrics(nn::train::AdfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split) {
+json gesture_metrics(AdfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split) {
   const auto windows = all_windows(split);
   const auto predicted = predict_adf(net, windows, d.samples);
   std::vector<int> truth;
@@ -122,7 +125,7 @@ json gesture_metrics(nn::train::AdfNetTrain<float>& net, const Dataset& d, const
           {"per_recording", per_recording(windows, truth, predicted)}};
 }
 
-json force_metrics(nn::train::McfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split, int gesture,
+json force_metrics(McfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split, int gesture,
                    int sequence) {
   const auto seqs = gesture_sequences(split, gesture, sequence);
   std::vector<double> est, tgt;
@@ -130,6 +133,68 @@ json force_metrics(nn::train::McfNetTrain<float>& net, const Dataset& d, const s
   if (tgt.size() < 2) return {{"windows", tgt.size()}};
   const Eigen::Map<const Eigen::VectorXd> y(tgt.data(), Eigen::Index(tgt.size())), p(est.data(), Eigen::Index(est.size()));
   return {{"R2", signal::r2(y, p)}, {"RMSE_N", signal::rmse(y, p)}, {"windows", tgt.size()}};
+}
+
+// The normalisation recorded in the metadata: the method and, with
+// percentiles, the quantiles; and the samples of each session's start left out.
+json normalisation_json(const TrainConfig& c, int settling, bool parents) {
+  json j = {{"emg", c.norm_low_quantile > 0 || c.norm_high_quantile < 1 ? "percentiles" : "min-max"}};
+  if (j["emg"] == "percentiles") j["quantiles"] = {c.norm_low_quantile, c.norm_high_quantile};
+  if (c.per_recording_range) j["training_per_recording"] = true;
+  j["settling_samples"] = settling;
+  if (parents) j["from"] = "the parent model";
+  return j;
+}
+
+// A network of the parent initialises its namesake: every tensor read,
+// counters included; InputError naming the parent and the tensor.
+template <class Net>
+void init_from_parent(Net& net, const std::string& prefix, const ParentModel& parent) {
+  read_tensors(parent.file, net.state_dict(prefix));
+}
+
+// The ring rotation (in electrodes) under which the parent's ADF-Net, with
+// the new recordings' normalisation, classifies their training windows
+// best; -1 when the recordings have no common ring layout.
+struct Rotation {
+  int steps = -1;
+  double ca = 0, unturned_ca = 0;
+};
+
+Rotation best_rotation(AdfNetTrain<float>& net, const std::vector<SessionData>& sessions, const Dataset& d) {
+  Rotation best;
+  if (sessions.empty()) return best;
+  RingLayout rings;
+  try {
+    rings = ring_layout(sessions.front().layout, d.channels, sessions.front().source);
+    for (const auto& s : sessions)
+      if (s.layout != sessions.front().layout) return best;
+  } catch (const InputError&) {
+    return best;
+  }
+  const StateDict<float> state = net.state_dict();
+  std::vector<Vec<float>> original;
+  for (const auto& e : state.entries())
+    if (e.tensor) original.push_back(e.tensor->value);
+  auto restore = [&] {
+    std::size_t i = 0;
+    for (const auto& e : state.entries())
+      if (e.tensor) e.tensor->value = original[i++];
+  };
+  const auto windows = all_windows(sessions);
+  for (int r = 0; r < rings.columns; ++r) {
+    restore();
+    permute_emg_channels(state, "adf", d.channels, ring_rotation(rings, r));
+    net.set_emg_range(d.range.min.cast<float>(), d.range.max.cast<float>());
+    const auto predicted = predict_adf(net, windows, d.samples);
+    long right = 0;
+    for (std::size_t i = 0; i < windows.size(); ++i) right += predicted[i] == windows[i].session->windows[windows[i].window].gesture;
+    const double ca = double(right) / double(std::max<std::size_t>(1, windows.size()));
+    if (r == 0) best.unturned_ca = ca;
+    if (ca > best.ca || best.steps < 0) best = {r, ca, best.unturned_ca};
+  }
+  restore();
+  return best;
 }
 
 }  // namespace
@@ -140,6 +205,76 @@ signal::Preprocessing resolve_preprocessing(const TrainConfig& c, double rate_hz
   // gets its sEMG as the device filtered it.
   if (rate_hz >= 1000.0) return signal::Preprocessing::standard(rate_hz, c.mains_hz);
   return {};
+}
+
+ParentModel ParentModel::read(const std::filesystem::path& path) {
+  ParentModel p;
+  p.name = path.filename().string();
+  p.file = io::SafetensorsFile::read(path);
+  const auto it = p.file.metadata().find("midhmi");
+  if (it == p.file.metadata().end()) throw InputError(path.string() + ": no __metadata__ key 'midhmi': not a midhmi model file");
+  p.metadata = models::ModelMetadata::parse(it->second, path.string());
+  p.sha256 = sha256_hex_of_file(path);
+  return p;
+}
+
+TrainConfig inherit_from_parent(TrainConfig c, const ParentModel& parent) {
+  const json& nets = parent.metadata.networks;
+  if (!nets.contains("adf")) throw InputError(parent.name + ": the parent model has no gesture network 'adf' to start from");
+  models::AdfConfig a;
+  try {
+    a = models::AdfConfig::from_json(nets.at("adf"), "adf");
+  } catch (const ConfigError& e) {
+    throw InputError(parent.name + ": " + e.what());
+  }
+  c.fusion = a.fusion;
+  c.attention = a.attention;
+  c.kernel = a.kernel;
+  c.fe_blocks = a.fe_blocks;
+  c.reduction = a.reduction;
+  c.hidden = a.hidden;
+  for (const auto& [prefix, entry] : nets.items()) {
+    if (prefix.rfind("mcf.", 0) != 0) continue;
+    const models::McfConfig m = models::McfConfig::from_json(entry, prefix);
+    c.force_fusion = m.fusion;
+    c.temporal_kernel = m.temporal_kernel;
+    c.lstm_hidden = m.lstm_hidden;
+    break;
+  }
+  c.preprocessing = parent.metadata.preprocessing;
+  const models::WindowSpec& w = parent.metadata.window;
+  c.timing = {double(w.length) / w.rate_hz, double(w.step) / w.rate_hz};
+  c.wrist = parent.metadata.wrist;
+  const json& norm = parent.metadata.extra.value("normalisation", json::object());
+  if (norm.value("emg", std::string()) == "percentiles" && norm.contains("quantiles")) {
+    c.norm_low_quantile = norm.at("quantiles").at(0).get<double>();
+    c.norm_high_quantile = norm.at("quantiles").at(1).get<double>();
+  } else if (norm.value("emg", std::string()) == "min-max") {
+    c.norm_low_quantile = 0;
+    c.norm_high_quantile = 1;
+  }
+  return c;
+}
+
+Dataset build_training_dataset(const TrainData& data, const TrainConfig& c, bool with_force) {
+  if (data.train.recordings.empty()) throw InputError("no training recordings");
+  const io::Recording& first = data.train.recordings.front();
+  if (!first.emg) throw InputError(name_of(data.train, 0) + ": no sEMG stream ('emg') to train on");
+  DatasetOptions dopt;
+  dopt.align.preprocessing = resolve_preprocessing(c, first.emg->rate_hz);
+  dopt.align.wrist = c.wrist;
+  dopt.align.q_offset = c.q_offset;
+  dopt.align.need_force = with_force;
+  dopt.align.need_wrist = c.fusion != models::AdfFusion::emg_only || (with_force && c.mcf_fusion() == models::McfFusion::dual);
+  dopt.timing = c.timing;
+  dopt.range.low_quantile = c.norm_low_quantile;
+  dopt.range.high_quantile = c.norm_high_quantile;
+  dopt.per_recording_range = c.per_recording_range;
+  std::vector<std::string> sources;
+  for (const RecordingSet* set : {&data.train, &data.validation, &data.test})
+    for (std::size_t i = 0; i < set->recordings.size(); ++i) sources.push_back(name_of(*set, i));
+  return build_dataset(pointers(data.train), pointers(data.validation), pointers(data.test), sources, dopt,
+                       data.validation.recordings.empty() ? c.validation_tail : 0.0);
 }
 
 SplitIndices split_by_subject(const std::vector<std::string>& subjects, const std::vector<std::string>& sessions) {
@@ -161,8 +296,11 @@ SplitIndices split_by_subject(const std::vector<std::string>& subjects, const st
   return out;
 }
 
-TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Progress& progress, const Notice& notice) {
+TrainedModel train_model(const TrainData& data, const TrainConfig& config, const Progress& progress, const Notice& notice) {
   if (data.train.recordings.empty()) throw InputError("no training recordings");
+  // With a parent, its architecture, preprocessing and window are the ones trained.
+  const TrainConfig c = config.init ? inherit_from_parent(config, config.init->parent) : config;
+  const ParentModel* parent = c.init ? &c.init->parent : nullptr;
   TrainedModel out;
   auto note = [&](const std::string& s) {
     out.notices.push_back(s);
@@ -172,6 +310,9 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
   if (!first.emg) throw InputError(name_of(data.train, 0) + ": no sEMG stream ('emg') to train on");
   const double rate = first.emg->rate_hz;
   const signal::Preprocessing pre = resolve_preprocessing(c, rate);
+  if (parent && std::abs(parent->metadata.window.rate_hz - rate) > 1e-6 * rate)
+    throw InputError(name_of(data.train, 0) + ": sEMG at " + std::to_string(rate) + " Hz, the parent model " + parent->name +
+                     " was trained at " + std::to_string(parent->metadata.window.rate_hz) + " Hz");
 
   // Force networks need a force stream in every recording.
   bool with_force = c.train_force;
@@ -182,18 +323,40 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
         with_force = false;
       }
 
-  DatasetOptions dopt;
-  dopt.align.preprocessing = pre;
-  dopt.align.wrist = c.wrist;
-  dopt.align.q_offset = c.q_offset;
-  dopt.align.need_force = with_force;
-  dopt.align.need_wrist = c.fusion != models::AdfFusion::emg_only || (with_force && c.mcf_fusion() == models::McfFusion::dual);
-  dopt.timing = c.timing;
-  std::vector<std::string> sources;
-  for (const RecordingSet* set : {&data.train, &data.validation, &data.test})
-    for (std::size_t i = 0; i < set->recordings.size(); ++i) sources.push_back(name_of(*set, i));
-  const Dataset d = build_dataset(pointers(data.train), pointers(data.validation), pointers(data.test), sources, dopt,
-                                  data.validation.recordings.empty() ? c.validation_tail : 0.0);
+  // Many people wear an armband each their own way: with a reference model,
+  // every training recording's channels are first turned to the ring
+  // rotation under which the reference recognises it best.
+  TrainData turned_data;
+  json alignment;
+  if (c.align_to) {
+    const Dataset probe = build_training_dataset(data, c, with_force);
+    AdfNetTrain<float> reference(models::AdfConfig::from_json(c.align_to->metadata.networks.at("adf"), "adf"), 1);
+    if (reference.config().emg_channels != probe.channels)
+      throw InputError(c.align_to->name + ": the reference reads " + std::to_string(reference.config().emg_channels) +
+                       " sEMG channels, the recordings have " + std::to_string(probe.channels));
+    read_tensors(c.align_to->file, reference.state_dict());
+    turned_data = data;
+    json steps = json::array();
+    for (std::size_t i = 0; i < probe.train.size(); ++i) {
+      const Rotation r = best_rotation(reference, {probe.train[i]}, probe);
+      steps.push_back(std::max(0, r.steps));
+      if (r.steps <= 0) continue;
+      io::EmgStream& e = *turned_data.train.recordings[i].emg;
+      const io::Rows<float> u = e.data;
+      const auto perm = ring_rotation(ring_layout(e.layout, e.channels(), ""), r.steps);
+      for (std::size_t k = 0; k < perm.size(); ++k) e.data.col(perm[k]) = u.col(Eigen::Index(k));
+    }
+    alignment = {{"file", c.align_to->name}, {"sha256", c.align_to->sha256}, {"electrode_rotations", steps}};
+  }
+  Dataset d = build_training_dataset(c.align_to ? turned_data : data, c, with_force);
+  if (parent && c.init->keep_normalisation) {
+    const auto lo = parent->file.values<double>("adf.norm.emg_min"), hi = parent->file.values<double>("adf.norm.emg_max");
+    if (Eigen::Index(lo.size()) != d.range.min.size() || Eigen::Index(hi.size()) != d.range.max.size())
+      throw InputError(parent->name + ": its normalisation has " + std::to_string(lo.size()) + " channels, the recordings " +
+                       std::to_string(d.range.min.size()));
+    d.range.min = Eigen::Map<const Eigen::VectorXd>(lo.data(), Eigen::Index(lo.size()));
+    d.range.max = Eigen::Map<const Eigen::VectorXd>(hi.data(), Eigen::Index(hi.size()));
+  }
   const bool tail_validation = data.validation.recordings.empty() && c.validation_tail > 0;
   if (tail_validation)
     note("validation: the last " + std::to_string(int(std::lround(100 * c.validation_tail))) +
@@ -202,8 +365,8 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
   const std::string scored_name = d.test.empty() ? (tail_validation ? "validation (tails)" : "validation") : "test";
   if (d.test.empty()) note("no test recordings: the metrics are on the validation split");
 
-  nn::train::ThreadPool pool(std::max(1, c.threads));
-  nn::train::Rng seeds(c.seed);
+  ThreadPool pool(std::max(1, c.threads));
+  Rng seeds(c.seed);
   json provenance = {{"midhmi", library_version()},
                      {"seed", c.seed},
                      {"threads", c.threads},
@@ -213,6 +376,17 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
                      {"validation", tail_validation ? "tails of the training segments" : "recordings"},
                      {"window_s", {c.timing.length_s, c.timing.step_s}},
                      {"networks", json::object()}};
+  if (c.align_to) provenance["aligned_to"] = alignment;
+  if (parent)
+    provenance["parent"] = {{"file", parent->name},
+                            {"sha256", parent->sha256},
+                            {"normalisation", c.init->keep_normalisation ? "the parent's" : "fitted on the training recordings"},
+                            {"feature_lr_scale", c.adf.feature_lr_scale}};
+  if (c.adf.augment.active()) {
+    const AugmentOptions& a = c.adf.augment;
+    provenance["augment"] = {{"gain_sd", a.gain_sd}, {"noise_snr_db", a.noise_snr_db}, {"shift_s", a.shift_s},
+                             {"electrode_shift", a.electrode_shift}};
+  }
   out.metrics = {{"split", scored_name}};
   json seconds = json::object();
 
@@ -226,13 +400,58 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
   adf_cfg.reduction = c.reduction;
   adf_cfg.hidden = c.hidden;
   adf_cfg.fusion = c.fusion;
+  if (parent) {
+    const models::AdfConfig from_file = models::AdfConfig::from_json(parent->metadata.networks.at("adf"), "adf");
+    if (from_file.emg_channels != d.channels)
+      throw InputError(parent->name + ": its gesture network reads " + std::to_string(from_file.emg_channels) +
+                       " sEMG channels, the recordings have " + std::to_string(d.channels));
+    if (from_file.classes != d.classes)
+      throw InputError(parent->name + ": its gesture classes differ from the recordings' label names");
+    adf_cfg.reduction = from_file.reduction;
+  }
   adf_cfg.validate();
-  out.adf = std::make_unique<nn::train::AdfNetTrain<float>>(adf_cfg, seeds.next(), c.adf.dropout);
-  const NetworkReport adf_rep = train_adf(*out.adf, d, c.adf, pool, seeds.next(), progress);
+  const std::uint64_t adf_seed = seeds.next(), adf_train_seed = seeds.next();
+  auto adf_from = [&](int steps) {
+    auto net = std::make_unique<AdfNetTrain<float>>(adf_cfg, adf_seed, c.adf.dropout);
+    if (parent) init_from_parent(*net, "adf", *parent);
+    if (steps > 0) permute_emg_channels(net->state_dict(), "adf", d.channels, ring_rotation(ring_layout(d.train.front().layout, d.channels, ""), steps));
+    return net;
+  };
+  out.adf = adf_from(0);
+  Rotation rotation;
+  // With the parent's normalisation kept, its range belongs to its own channel
+  // order: the electrodes stay as they are.
+  if (parent && c.init->align_electrodes && !c.init->keep_normalisation) rotation = best_rotation(*out.adf, d.train, d);
+  NetworkReport adf_rep = train_adf(*out.adf, d, c.adf, pool, adf_train_seed, progress);
+  if (rotation.steps > 0) {
+    // The parent turned as the new windows suggest, adapted the same way:
+    // kept when it validates better than the parent as it was.
+    auto turned = adf_from(rotation.steps);
+    const NetworkReport turned_rep = train_adf(*turned, d, c.adf, pool, adf_train_seed, progress);
+    const bool better = turned_rep.best_val_metric > adf_rep.best_val_metric;
+    note("the parent's electrodes turned by " + std::to_string(rotation.steps) + " around the arm: validation CA " +
+         std::to_string(turned_rep.best_val_metric) + " against " + std::to_string(adf_rep.best_val_metric) + " unturned" +
+         (better ? " (kept)" : " (not kept)"));
+    if (better) {
+      out.adf = std::move(turned);
+      adf_rep.best_epoch = turned_rep.best_epoch;
+      adf_rep.best_val_metric = turned_rep.best_val_metric;
+      adf_rep.seconds += turned_rep.seconds;
+    } else {
+      adf_rep.seconds += turned_rep.seconds;
+      rotation.steps = 0;
+    }
+  }
+  if (parent && rotation.steps >= 0) provenance["parent"]["electrode_rotation"] = rotation.steps;
   provenance["networks"]["adf"] = network_json(adf_rep, "CA");
   seconds["adf"] = adf_rep.seconds;  // in the metrics only: the file stays the same bit for bit
   out.metadata.networks["adf"] = adf_cfg.to_json();
   if (!scored.empty()) out.metrics["gesture"] = gesture_metrics(*out.adf, d, scored);
+  if (!scored.empty() && c.baselines) {
+    const auto t0 = std::chrono::steady_clock::now();
+    out.metrics["baselines"] = classical_baselines(d, scored, c.baseline);
+    seconds["baselines"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
 
   // One MCF-Net per grasp gesture.
   if (with_force) {
@@ -251,8 +470,21 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
       cfg.lstm_hidden = c.lstm_hidden;
       cfg.fusion = c.mcf_fusion();
       cfg.validate("mcf." + name);
-      auto net = std::make_unique<nn::train::McfNetTrain<float>>(cfg, net_seed);
-      const NetworkReport rep = train_mcf(*net, d, int(g), c.mcf, pool, train_seed, progress);
+      const bool from_parent = parent && parent->metadata.networks.contains("mcf." + name);
+      if (from_parent) {
+        cfg = models::McfConfig::from_json(parent->metadata.networks.at("mcf." + name), "mcf." + name);
+        if (cfg.emg_channels != d.channels)
+          throw InputError(parent->name + ": its force network 'mcf." + name + "' reads " + std::to_string(cfg.emg_channels) +
+                           " sEMG channels, the recordings have " + std::to_string(d.channels));
+      }
+      auto net = std::make_unique<McfNetTrain<float>>(cfg, net_seed);
+      if (from_parent) init_from_parent(*net, "mcf." + name, *parent);
+      if (from_parent && rotation.steps > 0)
+        permute_emg_channels(net->state_dict("mcf." + name), "mcf." + name, d.channels,
+                             ring_rotation(ring_layout(d.train.front().layout, d.channels, ""), rotation.steps));
+      McfTrainOptions mo = c.mcf;
+      if (!from_parent) mo.feature_lr_scale = 1.0;  // a network trained afresh learns everything
+      const NetworkReport rep = train_mcf(*net, d, int(g), mo, pool, train_seed, progress);
       provenance["networks"]["mcf." + name] = network_json(rep, "R2");
       seconds["mcf." + name] = rep.seconds;
       out.metadata.networks["mcf." + name] = cfg.to_json();
@@ -288,7 +520,8 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
       note("no stationarity MLP: " + missing + " has neither a hand IMU with motion capture nor hand_stationary ground truth");
     } else {
       const StationaritySamples train = concat(train_parts), val = concat(val_parts);
-      out.zupt = std::make_unique<nn::train::StationarityMlpTrain<float>>(zupt_seed);
+      out.zupt = std::make_unique<StationarityMlpTrain<float>>(zupt_seed);
+      if (parent && parent->metadata.networks.contains("zupt")) init_from_parent(*out.zupt, "zupt", *parent);
       const NetworkReport rep = train_mlp(*out.zupt, train, val.y.empty() ? nullptr : &val, c.mlp, pool, zupt_train_seed, progress);
       provenance["networks"]["zupt"] = network_json(rep, "CA");
       seconds["zupt"] = rep.seconds;
@@ -305,6 +538,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& c, const Prog
   out.metadata.q_offset = c.q_offset;
   out.metadata.wrist = c.wrist;
   out.metadata.extra["training"] = provenance;
+  out.metadata.extra["normalisation"] = normalisation_json(c, pre.settling_samples(), parent && c.init->keep_normalisation);
   out.metrics["training"] = provenance["networks"];
   out.metrics["training_seconds"] = seconds;
   return out;
@@ -326,10 +560,10 @@ TrainedModel train_stationarity_model(const std::vector<io::ImuCsv>& train, cons
   }
   for (const auto& t : validation) val_parts.push_back(stationarity_samples(t));
   const StationaritySamples tr = concat(train_parts), val = concat(val_parts);
-  nn::train::ThreadPool pool(std::max(1, c.threads));
-  nn::train::Rng seeds(c.seed);
+  ThreadPool pool(std::max(1, c.threads));
+  Rng seeds(c.seed);
   TrainedModel out;
-  out.zupt = std::make_unique<nn::train::StationarityMlpTrain<float>>(seeds.next());
+  out.zupt = std::make_unique<StationarityMlpTrain<float>>(seeds.next());
   const NetworkReport rep = train_mlp(*out.zupt, tr, &val, c.mlp, pool, seeds.next(), progress);
   json sources = json::array();
   for (const auto& t : train) sources.push_back(std::filesystem::path(t.source).filename().string());
@@ -347,9 +581,9 @@ namespace {
 
 io::SafetensorsWriter writer_of(TrainedModel& m) {
   io::SafetensorsWriter w;
-  if (m.adf) nn::train::add_tensors(w, m.adf->state_dict());
-  for (auto& [gesture, net] : m.mcf) nn::train::add_tensors(w, net->state_dict("mcf." + gesture));
-  if (m.zupt) nn::train::add_tensors(w, m.zupt->state_dict());
+  if (m.adf) add_tensors(w, m.adf->state_dict());
+  for (auto& [gesture, net] : m.mcf) add_tensors(w, net->state_dict("mcf." + gesture));
+  if (m.zupt) add_tensors(w, m.zupt->state_dict());
   w.set_metadata("midhmi", m.metadata.to_json_string());
   return w;
 }

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <string>
 
 #include "midhmi/core/error.hpp"
-#include "midhmi/nn/train/rng.hpp"
+#include "midhmi/core/random.hpp"
 #include "midhmi/signal/metrics.hpp"
 #include "midhmi/train/losses.hpp"
 
@@ -14,16 +16,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using nn::train::BatchLayout;
-using nn::train::Rng;
+using nn::train::Param;
 using nn::train::StateDict;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// Fisher-Yates with our own generator: the same seed shuffles the same way on any compiler.
-template <class V>
-void shuffle(V& v, Rng& rng) {
-  for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[std::size_t(rng.next() % i)]);
-}
 
 // Every value of a network's state, to keep the best epoch's.
 class Snapshot {
@@ -51,12 +47,20 @@ class Snapshot {
 };
 
 // Adam over a network's trainable tensors, with the schedule and clipping.
+// `lr_scale(name)` gives a tensor's rate relative to the schedule's; a
+// tensor of scale 0 is frozen: neither stepped nor counted in the clipping.
+using LrScale = std::function<double(const std::string&)>;
+
 class Optimiser {
  public:
-  Optimiser(const StateDict<float>& state, const OptimiserOptions& o)
+  Optimiser(const StateDict<float>& state, const OptimiserOptions& o, const LrScale& lr_scale = {})
       : o_(o), adam_({o.lr, 0.9, 0.999, 1e-8, o.weight_decay, o.decoupled_weight_decay}) {
-    for (auto* p : state.parameters()) {
-      adam_.add(p->value.data(), p->grad.data(), p->value.size());
+    for (const auto& e : state.entries()) {
+      if (e.kind != StateDict<float>::Kind::parameter) continue;
+      const double scale = lr_scale ? lr_scale(e.name) : 1.0;
+      if (scale == 0.0) continue;
+      Param<float>* p = e.tensor;
+      adam_.add(p->value.data(), p->grad.data(), p->value.size(), scale);
       grads_.push_back({p->grad.data(), p->grad.size()});
     }
     schedule_.kind = o.schedule;
@@ -135,7 +139,7 @@ int argmax(const Eigen::Ref<const nn::Mat<float>>& logits, Eigen::Index col) {
 
 // ------------------------------------------------------------------ ADF-Net
 
-std::vector<int> predict_adf(nn::train::AdfNetTrain<float>& net, const std::vector<WindowRef>& windows,
+std::vector<int> predict_adf(AdfNetTrain<float>& net, const std::vector<WindowRef>& windows,
                              const signal::WindowSamples& samples) {
   net.set_training(false);
   std::vector<int> out;
@@ -162,8 +166,8 @@ double accuracy(const std::vector<WindowRef>& windows, const std::vector<int>& p
 
 }  // namespace
 
-NetworkReport train_adf(nn::train::AdfNetTrain<float>& net, const Dataset& d, const AdfTrainOptions& o,
-                        nn::train::ThreadPool& pool, std::uint64_t seed, const Progress& progress) {
+NetworkReport train_adf(AdfNetTrain<float>& net, const Dataset& d, const AdfTrainOptions& o,
+                        ThreadPool& pool, std::uint64_t seed, const Progress& progress) {
   const auto t_start = Clock::now();
   net.set_thread_pool(pool);
   net.set_emg_range(d.range.min.cast<float>(), d.range.max.cast<float>());
@@ -184,9 +188,15 @@ NetworkReport train_adf(nn::train::AdfNetTrain<float>& net, const Dataset& d, co
     weights *= double(present) / weights.sum();
   }
   const StateDict<float> state = net.state_dict();
-  Optimiser opt(state, o.optimiser);
+  const bool frozen = o.feature_lr_scale == 0.0;
+  net.set_features_frozen(frozen);
+  Optimiser opt(state, o.optimiser,
+                [&](const std::string& name) { return AdfNetTrain<float>::is_feature_tensor(name) ? o.feature_lr_scale : 1.0; });
   Rng rng(seed);
   net.set_dropout_seed(rng.fork());
+  Augmenter augment(o.augment, seed, d.rate_hz);
+  if (o.augment.electrode_shift > 0)
+    for (const auto& s : d.train) ring_layout(s.layout, s.aligned->channels(), s.source);  // refused before any epoch
   Snapshot best;
   NetworkReport rep;
   rep.train_items = long(train.size());
@@ -205,7 +215,7 @@ NetworkReport train_adf(nn::train::AdfNetTrain<float>& net, const Dataset& d, co
     for (std::size_t b = 0; b + 2 <= train.size(); b += batch) {
       const std::size_t e = std::min(train.size(), b + batch);
       const BatchLayout l = net.layout(int(e - b), d.samples.length);
-      fill_batch(train, b, e, l, emg, quat);
+      augment.fill_batch(train, b, e, l, emg, quat);  // fill_batch() itself when no augmentation is on
       targets.clear();
       for (std::size_t i = b; i < e; ++i) targets.push_back(train[i].session->windows[train[i].window].gesture);
       net.zero_grad();
@@ -216,7 +226,7 @@ NetworkReport train_adf(nn::train::AdfNetTrain<float>& net, const Dataset& d, co
       net.backward(ce.grad.cast<float>());
       opt.step();
     }
-    {
+    if (!frozen) {  // every BatchNorm of ADF-Net is in the feature extractors, whose statistics a frozen part keeps
       // The epoch's shuffled order: a sample of the training windows.
       const std::size_t nb = std::max<std::size_t>(1, std::min(train.size(), kBatchNormWindows) / batch);
       recompute_batchnorm(net, nb, [&](std::size_t k) {
@@ -236,6 +246,7 @@ NetworkReport train_adf(nn::train::AdfNetTrain<float>& net, const Dataset& d, co
     if (stop.update(improved)) break;
   }
   if (!best.empty()) best.restore(state);
+  net.set_features_frozen(false);
   net.set_training(false);
   rep.seconds = seconds_since(t_start);
   return rep;
@@ -286,7 +297,7 @@ double r2_of(const std::vector<double>& y, const std::vector<double>& p) {
 
 }  // namespace
 
-void predict_mcf(nn::train::McfNetTrain<float>& net, const std::vector<std::vector<WindowRef>>& sequences,
+void predict_mcf(McfNetTrain<float>& net, const std::vector<std::vector<WindowRef>>& sequences,
                  const signal::WindowSamples& samples, std::vector<double>& estimates, std::vector<double>& targets) {
   net.set_training(false);
   estimates.clear();
@@ -306,8 +317,8 @@ void predict_mcf(nn::train::McfNetTrain<float>& net, const std::vector<std::vect
   }
 }
 
-NetworkReport train_mcf(nn::train::McfNetTrain<float>& net, const Dataset& d, int gesture, const McfTrainOptions& o,
-                        nn::train::ThreadPool& pool, std::uint64_t seed, const Progress& progress) {
+NetworkReport train_mcf(McfNetTrain<float>& net, const Dataset& d, int gesture, const McfTrainOptions& o,
+                        ThreadPool& pool, std::uint64_t seed, const Progress& progress) {
   const auto t_start = Clock::now();
   const std::string name = "mcf." + d.classes[std::size_t(gesture)];
   net.set_thread_pool(pool);
@@ -332,7 +343,10 @@ NetworkReport train_mcf(nn::train::McfNetTrain<float>& net, const Dataset& d, in
   net.set_force_scaling(float(scale), float(mean));
 
   const StateDict<float> state = net.state_dict(name);
-  Optimiser opt(state, o.optimiser);
+  const bool frozen = o.feature_lr_scale == 0.0;
+  net.set_features_frozen(frozen);
+  Optimiser opt(state, o.optimiser,
+                [&](const std::string& n) { return McfNetTrain<float>::is_feature_tensor(n) ? o.feature_lr_scale : 1.0; });
   Rng rng(seed);
   Snapshot best;
   NetworkReport rep;
@@ -368,7 +382,7 @@ NetworkReport train_mcf(nn::train::McfNetTrain<float>& net, const Dataset& d, in
       net.backward(mse.grad.cast<float>());
       opt.step();
     }
-    {
+    if (!frozen) {  // MCF-Net's BatchNorms are all in its feature extractors
       const std::size_t per_batch = std::max<std::size_t>(1, std::min(train.size(), batch));
       const std::size_t windows_per_batch = per_batch * std::size_t(o.sequence);
       const std::size_t nb = std::max<std::size_t>(1, std::min(train.size() * std::size_t(o.sequence), kBatchNormWindows) / windows_per_batch);
@@ -392,6 +406,7 @@ NetworkReport train_mcf(nn::train::McfNetTrain<float>& net, const Dataset& d, in
   }
   rep.val_items = long(est.size());
   if (!best.empty()) best.restore(state);
+  net.set_features_frozen(false);
   net.set_training(false);
   rep.seconds = seconds_since(t_start);
   return rep;
@@ -470,7 +485,7 @@ StationaritySamples stationarity_samples(const io::ImuCsv& trial) {
   return out;
 }
 
-double mlp_accuracy(nn::train::StationarityMlpTrain<float>& net, const StationaritySamples& s) {
+double mlp_accuracy(StationarityMlpTrain<float>& net, const StationaritySamples& s) {
   if (s.y.empty()) return 0;
   long right = 0;
   constexpr Eigen::Index kBatch = 1024;
@@ -482,8 +497,8 @@ double mlp_accuracy(nn::train::StationarityMlpTrain<float>& net, const Stationar
   return double(right) / double(s.y.size());
 }
 
-NetworkReport train_mlp(nn::train::StationarityMlpTrain<float>& net, const StationaritySamples& train,
-                        const StationaritySamples* validation, const MlpTrainOptions& o, nn::train::ThreadPool& pool,
+NetworkReport train_mlp(StationarityMlpTrain<float>& net, const StationaritySamples& train,
+                        const StationaritySamples* validation, const MlpTrainOptions& o, ThreadPool& pool,
                         std::uint64_t seed, const Progress& progress) {
   const auto t_start = Clock::now();
   if (train.y.empty()) throw InputError("zupt: no samples to train the stationarity MLP on");

@@ -2,7 +2,8 @@
 // A session on the sEMG clock: what the networks read, sample by sample.
 // The sEMG and the IMU orientations go through signal::SessionAligner, the
 // streaming alignment the Decoder runs live, in time order: the sEMG is
-// filtered by the model's preprocessing (causal), the IMUs' orientations
+// filtered by the model's preprocessing (causal,
+// started in the steady state of the session's first sample), the IMUs' orientations
 // are interpolated by slerp at the sEMG times and the wrist quaternion is
 // formed per sample, sign-canonical. So a recording's windows here are the
 // Decoder's windows of the same recording, bit for bit. The force is

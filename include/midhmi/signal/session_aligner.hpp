@@ -121,9 +121,14 @@ void SessionAligner::push_emg(double t, std::span<const float> x, OnFinal&& on_f
     finalise_next(std::numeric_limits<double>::infinity());
     on_final(finalised_ - 1);
   }
+  const bool first = pushed() == 0;
   AlignedSample& s = samples_.push_back();
   if (filtering_) {
     for (int c = 0; c < config_.channels; ++c) filter_io_[c] = x[std::size_t(c)];
+    // The filters start in the steady state of the first sample (as
+    // scipy.signal.sosfilt_zi): an electrode's DC offset would otherwise
+    // ring through the band-pass at the offset's amplitude.
+    if (first) filter_.start_steady(filter_io_);
     filter_.process(filter_io_);
     for (int c = 0; c < config_.channels; ++c) s.emg[c] = float(filter_io_[c]);
   } else {

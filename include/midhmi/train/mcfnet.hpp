@@ -14,16 +14,27 @@
 // In eval mode the forces are those of models::McfNet stepped through each
 // sequence from the same state.
 #include <optional>
+#include <string>
 
 #include "midhmi/models/network_config.hpp"
 #include "midhmi/nn/train/feature_extractor.hpp"
-#include "midhmi/nn/train/input_normalisation.hpp"
+#include "midhmi/train/input_normalisation.hpp"
 #include "midhmi/nn/train/linear.hpp"
 #include "midhmi/nn/train/lstm.hpp"
 #include "midhmi/nn/train/pooling.hpp"
 #include "midhmi/nn/train/temporal_attention.hpp"
+#include "midhmi/train/layers.hpp"
 
-namespace midhmi::nn::train {
+namespace midhmi::train {
+
+using nn::train::ChannelConcat;
+using nn::train::Conv1d;
+using nn::train::FeatureExtractor;
+using nn::train::Linear;
+using nn::train::Lstm;
+using nn::train::MeanOverTime;
+using nn::train::Relu;
+using nn::train::TemporalAttention;
 
 template <class T = float>
 class McfNetTrain {
@@ -72,8 +83,21 @@ class McfNetTrain {
 
   void set_training(bool on) noexcept {
     training_ = on;
-    fe_emg_.set_training(on);
-    if (fe_quat_) fe_quat_->set_training(on);
+    fe_emg_.set_training(on && !frozen_);
+    if (fe_quat_) fe_quat_->set_training(on && !frozen_);
+  }
+  /// Frozen feature extraction (the feature extractors and their temporal
+  /// attention), as AdfNetTrain's: eval mode, no gradient, the tensors keep
+  /// their bytes; the fusion convolutions, the LSTM and the output learn.
+  void set_features_frozen(bool on) noexcept {
+    frozen_ = on;
+    set_training(training_);
+  }
+  bool features_frozen() const noexcept { return frozen_; }
+  static bool is_feature_tensor(const std::string& name) {
+    for (const char* part : {"fe_emg.", "fe_quat.", "tatt_emg.", "tatt_quat."})
+      if (name.rfind(part, 0) == 0 || name.find(std::string(".") + part) != std::string::npos) return true;
+    return false;
   }
   /// Every BatchNorm1d, in state_dict order.
   template <class F>
@@ -160,7 +184,8 @@ class McfNetTrain {
     auto dy = dy_.resize(1, dforce.cols());
     dy = dforce * force_scale_.value[0];
     const auto dz = lstm_.backward(out_.backward(dy_.view(), p), dh_n, dc_n, p);
-    const auto df = fuse1_.backward(relu1_.backward(fuse2_.backward(relu2_.backward(mean_.backward(dz), p), p), p), p);
+    const auto df = fuse1_.backward(relu1_.backward(fuse2_.backward(relu2_.backward(mean_.backward(dz), p), p), p), p, !frozen_);
+    if (frozen_) return;
     if (!dual()) {
       fe_emg_.backward(tatt_emg_ ? tatt_emg_->backward(df, p) : df, p, false);
       return;
@@ -182,7 +207,7 @@ class McfNetTrain {
 
   models::McfConfig c_;
   ThreadPool* pool_ = &serial_pool();
-  bool training_ = true;
+  bool training_ = true, frozen_ = false;
   EmgMinMax<T> norm_;
   Param<T> force_scale_, force_offset_;
   FeatureExtractor<T> fe_emg_;
@@ -199,4 +224,4 @@ class McfNetTrain {
   std::vector<Param<T>*> params_;
 };
 
-}  // namespace midhmi::nn::train
+}  // namespace midhmi::train
