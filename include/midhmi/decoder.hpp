@@ -52,7 +52,10 @@ struct DecoderOptions {
   /// 1: each window's own arg-max, the paper's.
   int probability_windows = 1;
   /// What the grip command does with MCF-Net's estimates (decoder/force_policy.hpp).
-  decoder::ForcePolicyParams force = {.policy = decoder::ForcePolicy::latch};
+  /// Smoothed by default: as close to the force as the estimate, a fifth of
+  /// the continuous command's jerk (docs/evaluation.md); the paper's latch
+  /// is `ForcePolicy::latch`.
+  decoder::ForcePolicyParams force;
   double watchdog_s = 0.1;                        ///< a needed stream silent longer than this: hold
   double max_gap_s = 0.05;                        ///< longer gaps invalidate the samples they cover
   double max_speed_m_s = 1.0;                     ///< per-step translation limit of the command
@@ -61,7 +64,7 @@ struct DecoderOptions {
   /// (Soft-ZUPT, the paper's, or the ZUPT-EKF).
   std::optional<DetectorKind> pose_detector;
   /// Soft-ZUPT (the paper's), naive integration or the ZUPT-EKF.
-  EstimatorKind pose_estimator = EstimatorKind::soft_zupt;
+  EstimatorKind pose_estimator = EstimatorKind::ekf;  ///< the ZUPT-EKF: 11 times less drift than Soft-ZUPT (docs/evaluation.md)
   double imu_rate_hz = 400.0;                     ///< nominal hand IMU rate (for the detectors' windows)
   /// world_q_imuworld of this session (`midhmi calibrate`), in place of the
   /// model file's: the IMUs' world moves with every set-up, the networks do not.

@@ -186,7 +186,7 @@ int run_demo(int argc, char** argv) {
   const auto metrics = eval::decode_metrics(r, kept, d.class_names(), w.length / w.rate_hz);
 
   // The other position estimator on the same session, for the pose table:
-  // Soft-ZUPT (the paper's, the default) drifts where the EKF corrects.
+  // Soft-ZUPT (the paper's) drifts where the EKF (the default) corrects.
   DecoderOptions other_opt = dopt;
   other_opt.pose_estimator = dopt.pose_estimator == EstimatorKind::ekf ? EstimatorKind::soft_zupt : EstimatorKind::ekf;
   Decoder other = Decoder::from_file(model, other_opt);

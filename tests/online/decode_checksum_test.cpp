@@ -28,7 +28,10 @@ struct Pin {
   const char* instruction_set;
   std::uint64_t checksum;
 };
-constexpr Pin kPins[] = {{"x86-64 AVX2 FMA, no AVX-512", 0xf4384cefd7549884ull}, {"x86-64 AVX-512", 0xe9874c260ed134c0ull}};
+// Pinned for the shipped build's instruction set (AVX-512, the default);
+// an AVX2 build skips with its own number until it is pinned from such a
+// machine.
+constexpr Pin kPins[] = {{"x86-64 AVX-512", 0x819fb1f502d0c92dull}};
 
 std::string instruction_set() {
 #if defined(__x86_64__) && defined(__AVX2__) && defined(__FMA__) && !defined(__AVX512F__)
@@ -87,8 +90,7 @@ TEST(DecodeChecksum, TheDemoSessionDecodesToThePinnedOutputs) {
   for (const Pin& p : kPins)
     if (instruction_set() == p.instruction_set) pin = &p;
   if (!pin)
-    GTEST_SKIP() << "the checksum is pinned for " << kPins[0].instruction_set << " and " << kPins[1].instruction_set
-                 << "; this build is for " << instruction_set() << " and gives " << got.str();
+    GTEST_SKIP() << "the checksum is pinned for " << kPins[0].instruction_set << "; this build is for " << instruction_set() << " and gives " << got.str();
   EXPECT_EQ(n, 4932);
   EXPECT_EQ(f.h, pin->checksum) << "this build (" << pin->instruction_set << ") gives " << got.str();
 }

@@ -46,7 +46,7 @@ inline ForcePolicy parse_force_policy(std::string_view s) {
 
 /// A force policy and its parameters, in windows (one window step each) and newtons.
 struct ForcePolicyParams {
-  ForcePolicy policy = ForcePolicy::settled;  ///< DecoderOptions::force sets its own default
+  ForcePolicy policy = ForcePolicy::smoothed;  ///< the Decoder's default (docs/decoder.md)
   int latch_windows = 3;          ///< latch: estimates averaged before the command is held
   int settle_windows = 4;         ///< settled: the last estimates that must agree (at most kMaxSettleWindows)
   double settle_band_n = 1.0;     ///< settled: how far apart they may be (max - min, newtons)

@@ -3,13 +3,13 @@
 // json.dumps(separators=(', ', ': '), ensure_ascii=True), then SHA-256.
 #include "midhmi/online/ros2_type_hash.hpp"
 
-#include <sodium.h>
 
 #include <algorithm>
 #include <array>
 #include <set>
 
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/sha256.hpp"
 
 namespace midhmi::online {
 namespace {
@@ -84,18 +84,8 @@ std::string ros2_hashed_type_description(std::string_view type_name, std::span<c
 
 std::string ros2_type_hash(std::string_view type_name, std::span<const Ros2TypeDescription> known) {
   const std::string text = ros2_hashed_type_description(type_name, known);
-  std::array<unsigned char, crypto_hash_sha256_BYTES> digest{};
-  const unsigned int length = crypto_hash_sha256_BYTES;
-  if (sodium_init() < 0 ||
-      crypto_hash_sha256(digest.data(), reinterpret_cast<const unsigned char*>(text.data()), text.size()) != 0)
-    throw Error("ROS 2 type hash of '" + std::string(type_name) + "': libsodium's SHA-256 failed");
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string hash = "RIHS01_";
-  for (unsigned int i = 0; i < length; ++i) {
-    hash += kHex[digest[i] >> 4];
-    hash += kHex[digest[i] & 0xf];
-  }
-  return hash;
+  // The one SHA-256 of the library (libsodium's).
+  return "RIHS01_" + sha256_hex({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
 }
 
 std::string ros2_type_hash_user_data(std::string_view type_name, std::span<const Ros2TypeDescription> known) {
