@@ -32,4 +32,8 @@ sessions() {  # the two sessions of each person, comma-separated
 "$midhmi" train --data "$data/myo" --out "$out/default-myo.safetensors" --metrics "$out/default-myo.metrics.json" \
   --window 0.26 --step 0.05 --epochs 30 --force-epochs 10 --zupt-epochs 5 --seed 1 --threads 2
 
+# What reaches the robot over ten people neither saw, with the Decoder's
+# defaults: `midhmi demo` prints these figures beside its own session.
+"$midhmi" eval-online --model "$out/default-midhmi.safetensors" --json "$out/default-midhmi.online.json" >/dev/null
+
 rm -rf "$data"
