@@ -166,7 +166,8 @@ def test_options_are_the_decoder_options(myo_sessions, tmp_path):
     run_cli("decode", "--model", model, "--recording", recording, "--out", tmp_path / "cli.csv", "--debounce", 6,
             "--force-policy", "continuous", "--q-offset", "0.7071067811865476,0,0,0.7071067811865476")
     d = midhmi.Decoder.from_file(model, debounce_windows=6, force_policy="continuous", q_offset=[1.0, 0, 0, 1.0])
-    assert_equals_cli_csv(d.decode(recording), d.columns, tmp_path / "cli.csv")
+    # The default estimator is the EKF: its last bits may differ, as above.
+    assert_equals_cli_csv(d.decode(recording), d.columns, tmp_path / "cli.csv", units=1)
 
 
 def test_the_decoder_describes_its_model():
