@@ -70,7 +70,8 @@ TEST(DecodeCli, WritesOneRowPerWindowAndMetrics) {
   io::write_recording(dir / "r.h5", recording());
   const std::string model = (test::fixtures_dir() / "model_small.safetensors").string();
   const auto r = test::run_cli("decode --model " + model + " --recording " + (dir / "r.h5").string() + " --out " +
-                               (dir / "d.csv").string() + " --metrics " + (dir / "m.json").string());
+                               (dir / "d.csv").string() + " --metrics " + (dir / "m.json").string() +
+                               " --estimator soft-zupt");  // its orientation is the IMU's own (the EKF estimates its own)
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto csv = io::CsvTable::read(dir / "d.csv");
   EXPECT_EQ(csv.rows(), std::size_t((4000 - 15) / 8 + 1));
