@@ -13,6 +13,7 @@
 
 namespace midhmi {
 
+/// SplitMix64's increment (2^64 / the golden ratio).
 inline constexpr std::uint64_t kGoldenGamma = 0x9E3779B97F4A7C15ull;
 
 /// SplitMix64's finaliser: well-spread, independent-looking seeds from
@@ -27,8 +28,11 @@ constexpr std::uint64_t mix_seed(std::uint64_t x) noexcept {
 /// A seed for stream `b` of a study seeded with `a` (subject b, session b, ...).
 constexpr std::uint64_t mix_seed(std::uint64_t a, std::uint64_t b) noexcept { return mix_seed(a + kGoldenGamma * b); }
 
+/// The library's one seeded random stream (SplitMix64): the same numbers
+/// on every standard library, for the classifiers, the trainer and the simulator.
 class Rng {
  public:
+  /// The stream of `seed`.
   explicit Rng(std::uint64_t seed = 0) noexcept : state_(seed) {}
 
   /// 64 random bits (SplitMix64).

@@ -10,6 +10,7 @@
 
 namespace midhmi {
 
+/// The 32-byte digest of `bytes`.
 std::array<std::uint8_t, 32> sha256(std::span<const std::uint8_t> bytes);
 
 /// The digest as 64 lower-case hexadecimal digits.

@@ -28,7 +28,11 @@ namespace midhmi {
 
 /// The half-open range [begin, end).
 struct IndexRange {
+  /// The first index and one past the last.
+  ///@{
   std::ptrdiff_t begin = 0, end = 0;
+  ///@}
+  /// end - begin.
   std::ptrdiff_t size() const noexcept { return end - begin; }
 };
 
@@ -38,6 +42,9 @@ inline IndexRange part_of(std::ptrdiff_t begin, std::ptrdiff_t end, int parts, i
   return {begin + n * p / parts, begin + n * (p + 1) / parts};
 }
 
+/// A fixed set of threads that run the parts of a range, the caller among
+/// them; the parts are fixed by the range and the thread count, so results
+/// are reproducible.
 class ThreadPool {
  public:
   /// `threads` >= 1 threads in all: the caller and threads - 1 workers.
@@ -57,6 +64,7 @@ class ThreadPool {
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
 
+  /// Threads in all, the caller included.
   int size() const noexcept { return threads_; }
 
   /// How many parts a range of n items is cut into: as many as there are

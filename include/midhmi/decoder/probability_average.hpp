@@ -12,8 +12,10 @@
 
 namespace midhmi::decoder {
 
+/// The mean class probabilities of the last windows (see above).
 class ProbabilityAverage {
  public:
+  /// `classes` probabilities per window, `windows` windows averaged (at least 1 each).
   ProbabilityAverage(int classes = 1, int windows = 1)
       : history_(Eigen::MatrixXf::Zero(std::max(1, classes), std::max(1, windows))),
         mean_(Eigen::VectorXf::Zero(std::max(1, classes))) {}
@@ -29,10 +31,12 @@ class ProbabilityAverage {
     mean_ /= float(filled_);
     return mean_;
   }
+  /// Forgets the windows seen (a new session).
   void reset() noexcept {
     next_ = 0;
     filled_ = 0;
   }
+  /// The windows averaged.
   int windows() const noexcept { return int(history_.cols()); }
 
  private:

@@ -20,6 +20,7 @@ struct EmgRange {
   ///@}
 };
 
+/// How a channel's range is taken: the extremes, or percentiles so that one artefact does not set it.
 struct EmgRangeOptions {
   double low_quantile = 0.0;   ///< 0: the minimum (0.001: the 0.1th percentile)
   double high_quantile = 1.0;  ///< 1: the maximum

@@ -10,6 +10,8 @@
 
 namespace midhmi::signal {
 
+/// Ridge regression on z-scored features, the classical regressor beside
+/// MCF-Net (LibEMG's regression baselines).
 class RidgeRegression {
  public:
   /// ConfigError for alpha < 0 or not finite.
@@ -20,9 +22,11 @@ class RidgeRegression {
   void fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y);
   /// ConfigError before fit or for the wrong dimension.
   double predict(const Eigen::VectorXd& x) const;
+  /// predict() of each row of X.
   Eigen::VectorXd predict_rows(const Eigen::MatrixXd& X) const;
 
   const Eigen::VectorXd& coefficients() const noexcept { return w_; }  ///< on the z-scores
+  /// The prediction at the features' means.
   double intercept() const noexcept { return b_; }
 
  private:
