@@ -123,7 +123,9 @@ def param_tensors(module, prefix=""):
     return t
 
 
-class Writer:
+class FixtureDir:
+    """The folder the fixtures go to, and the names written so far."""
+
     def __init__(self, out):
         self.out = out
         self.files = []
@@ -131,6 +133,8 @@ class Writer:
     def path(self, name):
         return os.path.join(self.out, name + ".safetensors")
 
+
+class Writer(FixtureDir):
     def layer(self, name, module, fn, inputs, info):
         out32, out64 = run_both(module, fn, inputs)
         tensors = param_tensors(module)
@@ -407,28 +411,30 @@ def model_small(w):
     print("%-40s %9d B  (model file, no inputs)" % (name, os.path.getsize(path)))
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def write_fixtures(doc, makers, writer=None):
+    """The command line of the fixture scripts: --out, torch single-threaded
+    and deterministic, each maker writing through one writer (a Writer
+    unless given its class), and a total."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--out", default=os.path.join(HERE, "..", "tests", "fixtures"))
     args = ap.parse_args()
     torch.set_num_threads(1)
     torch.use_deterministic_algorithms(True)
     out = os.path.normpath(args.out)
     os.makedirs(out, exist_ok=True)
-    w = Writer(out)
-    conv1d_fixtures(w)
-    batchnorm_fixtures(w)
-    linear_fixtures(w)
-    block_fixtures(w)
-    lstm_fixtures(w)
-    adf_fixtures(w)
-    mcf_fixtures(w)
-    zupt_fixtures(w)
-    model_small(w)
+    w = (writer or Writer)(out)
+    for make in makers:
+        make(w)
     total = sum(os.path.getsize(w.path(f)) for f in w.files)
     print("%d files, %d bytes in %s" % (len(w.files), total, out))
+    return w
+
+
+def main():
+    w = write_fixtures(__doc__, [conv1d_fixtures, batchnorm_fixtures, linear_fixtures, block_fixtures, lstm_fixtures,
+                                 adf_fixtures, mcf_fixtures, zupt_fixtures, model_small])
     # train_*.safetensors are written by make_train_fixtures.py
-    stale = sorted(f for f in os.listdir(out)
+    stale = sorted(f for f in os.listdir(w.out)
                    if f.endswith(".safetensors") and not f.startswith("train_")
                    and f[:-len(".safetensors")] not in w.files)
     if stale:

@@ -33,7 +33,6 @@ Each fixture draws from its own seed (the CRC-32 of its name), with one torch
 thread, so the files are byte-identical from run to run.
 """
 
-import argparse
 import copy
 import os
 import sys
@@ -47,8 +46,8 @@ import torch.nn.functional as F
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-from make_fixtures import (CALIBRATION, SMALL_WINDOW, WRIST, dumps, f32, f64,  # noqa: E402
-                           make_adf, make_mcf, make_zupt, random_quaternions, raw_emg, uniform)
+from make_fixtures import (CALIBRATION, SMALL_WINDOW, WRIST, FixtureDir, dumps, f32, f64,  # noqa: E402
+                           make_adf, make_mcf, make_zupt, random_quaternions, raw_emg, uniform, write_fixtures)
 from midhmi.torch.model_file import load_model_file, save_model  # noqa: E402
 
 LR = 1e-3
@@ -214,14 +213,7 @@ def shapes(tensors):
     return out
 
 
-class Writer:
-    def __init__(self, out):
-        self.out = out
-        self.files = []
-
-    def path(self, name):
-        return os.path.join(self.out, name + ".safetensors")
-
+class Writer(FixtureDir):
     def write(self, name, prefix, module, loss_fn, inputs, output_name, info):
         r = train_step(module, loss_fn, inputs)
         extra = step_tensors(prefix, inputs, output_name, r)
@@ -376,19 +368,7 @@ def zupt_train_fixtures(w):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default=os.path.join(HERE, "..", "tests", "fixtures"))
-    args = ap.parse_args()
-    torch.set_num_threads(1)
-    torch.use_deterministic_algorithms(True)
-    out = os.path.normpath(args.out)
-    os.makedirs(out, exist_ok=True)
-    w = Writer(out)
-    adf_train_fixtures(w)
-    mcf_train_fixtures(w)
-    zupt_train_fixtures(w)
-    total = sum(os.path.getsize(w.path(f)) for f in w.files)
-    print("%d files, %d bytes in %s" % (len(w.files), total, out))
+    write_fixtures(__doc__, [adf_train_fixtures, mcf_train_fixtures, zupt_train_fixtures], Writer)
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ int baselines_on_recordings(const Args& args) {
   const train::Dataset d = train::build_training_dataset(data, c, false);
   train::BaselineOptions o;
   o.classifiers = args.get_list("classifiers");
-  o.thresholds = {args.get_double("zc-threshold"), args.get_double("ssc-threshold")};
+  o.thresholds = feature_thresholds(args);
   const nlohmann::json r = train::classical_baselines(d, d.test, o);
   std::cout << "| classifier | test CA | macro F1 | windows |\n|---|---:|---:|---:|\n";
   for (const auto& name : o.classifiers) {
@@ -62,10 +62,9 @@ int run_eval_baselines(int argc, char** argv) {
       .option("train", "FILES", "training recordings (files or folders of .h5)")
       .option("val", "FILES", "validation recordings (as midhmi train: without them, segment tails are held out)")
       .option("test", "FILES", "test recordings")
-      .option("classifiers", "LIST", "comma-separated: LDA, KNN, DT, RF", "LDA,KNN,RF")
-      .option("zc-threshold", "UNITS", "ZC threshold in the recording's units", "1")
-      .option("ssc-threshold", "UNITS2", "SSC threshold in squared units", "1")
-      .flag("per-subject", "also print every subject's (every test recording's) accuracies")
+      .option("classifiers", "LIST", "comma-separated: LDA, KNN, DT, RF", "LDA,KNN,RF");
+  add_feature_threshold_options(args);
+  args.flag("per-subject", "also print every subject's (every test recording's) accuracies")
       .option("subjects", "LIST", "with --data: only these subjects (e.g. Female0,Male3)")
       .flag("adf", "with --data: also ADF-Net (emg_only) trained per subject by midhmi train's code, validation from segment tails")
       .option("adf-epochs", "N", "ADF-Net epochs", "30")
@@ -87,7 +86,7 @@ int run_eval_baselines(int argc, char** argv) {
     setup.label = label;
     setup.timing = timing;
     setup.classifiers = args.get_list("classifiers");
-    setup.thresholds = {args.get_double("zc-threshold"), args.get_double("ssc-threshold")};
+    setup.thresholds = feature_thresholds(args);
     auto results = eval::run_baselines(subjects, setup);
     if (args.has("adf")) {
       train::TrainConfig c;
@@ -99,13 +98,7 @@ int run_eval_baselines(int argc, char** argv) {
       c.seed = std::uint64_t(args.get_int("seed"));
       c.threads = int(args.get_int("threads"));
       for (const auto& b : subjects) {
-        train::TrainData data;
-        data.train.recordings = {b.train};
-        data.train.sources = {b.name + "/" + b.train.session};
-        for (const auto& t : b.tests) {
-          data.test.recordings.push_back(t);
-          data.test.sources.push_back(b.name + "/" + t.session);
-        }
+        const train::TrainData data = eval::baseline_train_data(b);
         const auto m = train::train_model(data, c);
         for (std::size_t i = 0; i < b.tests.size(); ++i) {
           const auto& r = m.metrics.at("gesture").at("per_recording").at(data.test.sources[i]);

@@ -29,10 +29,9 @@ int run_eval_transfer(int argc, char** argv) {
       .option("scratch-epochs", "N", "row 1's epochs (default: --epochs)")
       .option("adapt-epochs", "N", "rows 2 and 4's epochs (default: --epochs)")
       .option("first-cycle", "N", "row 4: the first N repetitions of training0 (one cycle of the 7 gestures)", "7")
-      .option("classifiers", "LIST", "the baselines", "LDA,RF")
-      .option("zc-threshold", "UNITS", "ZC threshold in the recording's units", "1")
-      .option("ssc-threshold", "UNITS2", "SSC threshold in squared units", "1")
-      .flag("per-subject", "also print every subject's accuracies (subject,method,session,CA,windows)");
+      .option("classifiers", "LIST", "the baselines", "LDA,RF");
+  add_feature_threshold_options(args);
+  args.flag("per-subject", "also print every subject's accuracies (subject,method,session,CA,windows)");
   add_training_options(args);
   add_adaptation_options(args);
   if (!args.parse(argc, argv, std::cout)) return 0;
@@ -51,7 +50,7 @@ int run_eval_transfer(int argc, char** argv) {
     s.rows.push_back(std::stoi(r));
   }
   s.classifiers = args.get_list("classifiers");
-  s.thresholds = {args.get_double("zc-threshold"), args.get_double("ssc-threshold")};
+  s.thresholds = feature_thresholds(args);
 
   auto subjects = eval::myo_dataset_subjects(args.get("data"));
   if (args.has("subjects")) {

@@ -25,15 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-train::RecordingSet take(train::RecordingSet& all, const std::vector<std::size_t>& idx) {
-  train::RecordingSet s;
-  for (std::size_t i : idx) {
-    s.recordings.push_back(all.recordings[i]);
-    s.sources.push_back(all.sources[i]);
-  }
-  return s;
-}
-
 std::string duration(double s) {
   char buf[32];
   if (!std::isfinite(s) || s < 0) return "?";
@@ -49,6 +40,16 @@ void print_progress(const train::EpochReport& r) {
                 r.network.c_str(), r.epoch, r.epochs, r.loss, r.metric.c_str(), r.train_metric, r.metric.c_str(), r.val_metric,
                 r.items_per_s, duration(r.eta_s).c_str(), r.best ? "  *" : "");
   std::cerr << buf;
+}
+
+// The model file (--out) and, with --metrics, its metrics.
+void write_model(const Args& args, train::TrainedModel& m) {
+  m.write(args.get("out"));
+  if (auto path = args.get_optional("metrics")) {
+    OutputFile mf(*path);
+    mf.stream() << m.metrics.dump(2) << "\n";
+    mf.commit();
+  }
 }
 
 int train_from_imu_csv(const Args& args, const train::TrainConfig& c, const train::Progress& progress) {
@@ -69,12 +70,7 @@ int train_from_imu_csv(const Args& args, const train::TrainConfig& c, const trai
   const auto train_trials = read(paths(select_trials(args.get_list("imu-csv"), half, "--imu-csv")));
   const auto val_trials = args.has("val") ? read(paths(select_trials(args.get_list("val"), "all", "--val"))) : std::vector<io::ImuCsv>{};
   auto m = train::train_stationarity_model(train_trials, val_trials, c, progress);
-  m.write(args.get("out"));
-  if (auto path = args.get_optional("metrics")) {
-    OutputFile mf(*path);
-    mf.stream() << m.metrics.dump(2) << "\n";
-    mf.commit();
-  }
+  write_model(args, m);
   std::cerr << "midhmi train: wrote " << args.get("out") << " (zupt: validation accuracy "
             << m.metrics["stationarity"]["accuracy"].get<double>() << ")\n";
   return 0;
@@ -133,15 +129,7 @@ int run_train(int argc, char** argv) {
   if (args.has("data")) {
     if (args.has("val") || args.has("test")) throw UsageError("--val and --test go with --train, not --data");
     train::RecordingSet all = read_recordings(args.get_list("data"), "--data");
-    std::vector<std::string> subjects, sessions;
-    for (std::size_t i = 0; i < all.recordings.size(); ++i) {
-      subjects.push_back(all.recordings[i].subject);
-      sessions.push_back(all.recordings[i].session.empty() ? all.sources[i] : all.recordings[i].session);
-    }
-    const auto split = train::split_by_subject(subjects, sessions);
-    data.train = take(all, split.train);
-    data.validation = take(all, split.validation);
-    data.test = take(all, split.test);
+    data = train::split_by_subject(all);
   } else {
     data.train = read_recordings(args.get_list("train"), "--train");
     if (args.has("val")) data.validation = read_recordings(args.get_list("val"), "--val");
@@ -152,12 +140,7 @@ int run_train(int argc, char** argv) {
          " threads, seed " + std::to_string(c.seed));
 
   auto m = train::train_model(data, c, progress, notice);
-  m.write(args.get("out"));
-  if (auto path = args.get_optional("metrics")) {
-    OutputFile mf(*path);
-    mf.stream() << m.metrics.dump(2) << "\n";
-    mf.commit();
-  }
+  write_model(args, m);
   std::string summary = "wrote " + args.get("out");
   if (m.metrics.contains("gesture")) {
     char buf[64];

@@ -1,7 +1,6 @@
 #include "training_data.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <thread>
 
 #include "cli_util.hpp"
@@ -186,6 +185,15 @@ void apply_parent(const Args& args, train::TrainConfig& c, train::ParentModel pa
   c.init = train::InitOptions{std::move(parent), args.has("keep-normalisation"), !args.has("no-align-electrodes")};
 }
 
+void add_feature_threshold_options(Args& args) {
+  args.option("zc-threshold", "UNITS", "ZC threshold in the recording's units", "1")
+      .option("ssc-threshold", "UNITS2", "SSC threshold in squared units", "1");
+}
+
+signal::FeatureThresholds feature_thresholds(const Args& args) {
+  return {args.get_double("zc-threshold"), args.get_double("ssc-threshold")};
+}
+
 void add_window_options(Args& args) {
   args.option("window", "SECONDS", "window length", format_number(signal::WindowTiming{}.length_s))
       .option("step", "SECONDS", "window step", format_number(signal::WindowTiming{}.step_s))
@@ -199,18 +207,7 @@ void apply_window_options(const Args& args, train::TrainConfig& c) {
   c.timing.length_s = args.get_double("window");
   c.timing.step_s = args.get_double("step");
   if (!(c.timing.length_s > 0) || !(c.timing.step_s > 0)) throw UsageError("--window and --step must be positive");
-  const std::string pre = args.get("preprocessing");
-  if (pre == "none") {
-    c.preprocessing = nlohmann::json::object();
-  } else if (pre != "auto") {
-    std::ifstream in(pre);
-    if (!in) throw InputError("--preprocessing " + pre + ": cannot open the file");
-    try {
-      c.preprocessing = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError("--preprocessing " + pre + ": not valid JSON: " + e.what());
-    }
-  }
+  c.preprocessing = train::preprocessing_setting(args.get("preprocessing"), "--preprocessing");
   c.mains_hz = args.get_double("mains");
   c.validation_tail = args.get_double("validation-tail");
   if (!(c.validation_tail > 0 && c.validation_tail < 1)) throw UsageError("--validation-tail must lie in (0, 1)");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "args.hpp"
+#include "midhmi/signal/features.hpp"
 #include "midhmi/train/train_model.hpp"
 
 namespace midhmi::cli {
@@ -27,6 +28,11 @@ void add_adaptation_options(Args& args);
 /// architecture, preprocessing or window than the parent's are refused by
 /// name (`what` names the parent's option and file in the message).
 void apply_parent(const Args& args, train::TrainConfig& config, train::ParentModel parent, const std::string& what);
+
+/// --zc-threshold and --ssc-threshold: the thresholds of the classical
+/// baselines' ZC and SSC features (eval-baselines, eval-transfer).
+void add_feature_threshold_options(Args& args);
+signal::FeatureThresholds feature_thresholds(const Args& args);
 
 void add_window_options(Args& args);
 /// UsageError naming the option out of range; InputError for an unreadable --preprocessing file.

@@ -12,6 +12,17 @@
 
 namespace midhmi::eval {
 
+train::TrainData baseline_train_data(const BaselineSubject& subject) {
+  train::TrainData data;
+  data.train.recordings = {subject.train};
+  data.train.sources = {subject.name + "/" + subject.train.session};
+  for (const auto& t : subject.tests) {
+    data.test.recordings.push_back(t);
+    data.test.sources.push_back(subject.name + "/" + t.session);
+  }
+  return data;
+}
+
 std::vector<BaselineResult> run_baselines(const std::vector<BaselineSubject>& subjects, const BaselineSetup& setup) {
   train::BaselineOptions o;
   o.classifiers = setup.classifiers;
@@ -21,13 +32,7 @@ std::vector<BaselineResult> run_baselines(const std::vector<BaselineSubject>& su
   for (const auto& subject : subjects) {
     if (!subject.train.labels) throw InputError(subject.name + "/" + subject.train.session + ": no labels to train on");
     // The dataset midhmi train would build (its windows, filters and labels), on every window of the training session.
-    train::TrainData data;
-    data.train.recordings = {subject.train};
-    data.train.sources = {subject.name + "/" + subject.train.session};
-    for (const auto& t : subject.tests) {
-      data.test.recordings.push_back(t);
-      data.test.sources.push_back(subject.name + "/" + t.session);
-    }
+    const train::TrainData data = baseline_train_data(subject);
     train::TrainConfig c;
     c.fusion = models::AdfFusion::emg_only;
     c.timing = setup.timing;

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/natural_order.hpp"
@@ -207,6 +208,18 @@ signal::Preprocessing resolve_preprocessing(const TrainConfig& c, double rate_hz
   return {};
 }
 
+std::optional<nlohmann::json> preprocessing_setting(const std::string& value, const std::string& what) {
+  if (value == "auto") return std::nullopt;
+  if (value == "none") return nlohmann::json::object();
+  std::ifstream in(value);
+  if (!in) throw InputError(what + " " + value + ": cannot open the file");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(what + " " + value + ": not valid JSON: " + e.what());
+  }
+}
+
 ParentModel ParentModel::read(const std::filesystem::path& path) {
   ParentModel p;
   p.name = path.filename().string();
@@ -294,6 +307,24 @@ SplitIndices split_by_subject(const std::vector<std::string>& subjects, const st
     for (const std::size_t k : s.test) out.test.push_back(idx[k]);
   }
   return out;
+}
+
+TrainData split_by_subject(const RecordingSet& all) {
+  std::vector<std::string> subjects, sessions;
+  for (std::size_t i = 0; i < all.recordings.size(); ++i) {
+    subjects.push_back(all.recordings[i].subject);
+    sessions.push_back(all.recordings[i].session.empty() ? all.sources[i] : all.recordings[i].session);
+  }
+  const SplitIndices split = split_by_subject(subjects, sessions);
+  const auto take = [&](const std::vector<std::size_t>& idx) {
+    RecordingSet s;
+    for (std::size_t i : idx) {
+      s.recordings.push_back(all.recordings[i]);
+      s.sources.push_back(all.sources[i]);
+    }
+    return s;
+  };
+  return TrainData{take(split.train), take(split.validation), take(split.test)};
 }
 
 TrainedModel train_model(const TrainData& data, const TrainConfig& config, const Progress& progress, const Notice& notice) {

@@ -12,23 +12,17 @@
 #include "midhmi/nn/train/linear.hpp"
 #include "midhmi/nn/train/lstm.hpp"
 #include "midhmi/nn/train/resblock.hpp"
+#include "seeded_batch.hpp"
 
 namespace midhmi::nn::train {
 namespace {
 
-template <class T>
-Mat<T> random_batch(Index rows, const BatchLayout& l, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-1.f, 1.f);
-  Mat<T> m = zero_batch<T>(rows, l);
-  for (int w = 0; w < l.n; ++w) window(m, l, w) = Mat<T>::NullaryExpr(rows, l.t, [&] { return T(u(rng)); });
-  return m;
-}
+using test::seeded_batch;
 
 TEST(ThreadedLayers, EqualSerialOnesToRounding) {
   ThreadPool two(2);
   const BatchLayout l = BatchLayout::make(9, 61, 2);  // 585 columns, 9 windows: uneven halves
-  const Mat<double> x = random_batch<double>(5, l, 7), dy = random_batch<double>(5, l, 8);
+  const Mat<double> x = seeded_batch<double>(5, l, 7), dy = seeded_batch<double>(5, l, 8);
   auto run_block = [&](ThreadPool& pool) {
     ResBlock<double> block(5, 5);
     Rng init(3);

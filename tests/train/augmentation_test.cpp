@@ -18,7 +18,7 @@ using synthetic::active_channel_recording;
 using synthetic::ramp_recording;
 using synthetic::Segment;
 
-const std::vector<std::string> kNames = {"Re", "A", "B"};
+using synthetic::kNames;
 const std::vector<Segment> kSegments = {{0, 2}, {1, 2}, {0, 2}, {2, 2}};
 
 Dataset dataset_of(const io::Recording& r, double tail = 0.0) {

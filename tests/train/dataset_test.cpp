@@ -12,9 +12,8 @@ namespace midhmi::train {
 namespace {
 
 using synthetic::ramp_recording;
+using synthetic::kNames;
 using synthetic::Segment;
-
-const std::vector<std::string> kNames = {"Re", "A", "B"};
 
 DatasetOptions options(double length_s, double step_s) {
   DatasetOptions o;

@@ -10,20 +10,12 @@
 #include "midhmi/train/adfnet.hpp"
 #include "midhmi/train/mcfnet.hpp"
 #include "midhmi/train/stationarity_mlp.hpp"
+#include "seeded_batch.hpp"
 
 namespace midhmi::train {
 namespace {
 
-using nn::train::zero_batch;
-
-template <class T>
-Mat<T> random_batch(Index rows, const BatchLayout& l, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-1.f, 1.f);
-  Mat<T> m = zero_batch<T>(rows, l);
-  for (int w = 0; w < l.n; ++w) window(m, l, w) = Mat<T>::NullaryExpr(rows, l.t, [&] { return T(u(rng)); });
-  return m;
-}
+using nn::train::test::seeded_batch;
 
 /// Outputs, every gradient and every buffer, concatenated.
 template <class Net>
@@ -58,7 +50,7 @@ std::vector<float> adf_run(int threads) {
   AdfNetTrain<float> net(medium_adf(), 123, 0.3);
   net.set_thread_pool(pool);
   const BatchLayout l = net.layout(8, 60);  // 512 columns: the products and BatchNorm split in two
-  const Mat<float> emg = random_batch<float>(16, l, 1), quat = random_batch<float>(4, l, 2);
+  const Mat<float> emg = seeded_batch<float>(16, l, 1), quat = seeded_batch<float>(4, l, 2);
   Mat<float> d(8, 8);
   for (Index i = 0; i < d.size(); ++i) d.data()[i] = float((i % 5) - 2) * 0.1f;
   Mat<float> logits;
@@ -111,7 +103,7 @@ std::vector<float> mcf_run(int threads) {
   McfNetTrain<float> net(c, 321);
   net.set_thread_pool(pool);
   const BatchLayout l = net.layout(8, 60);
-  const Mat<float> emg = random_batch<float>(16, l, 3), quat = random_batch<float>(4, l, 4);
+  const Mat<float> emg = seeded_batch<float>(16, l, 3), quat = seeded_batch<float>(4, l, 4);
   net.zero_grad();
   const Mat<float> force = net.forward(emg, quat, l, 2);
   net.backward(Mat<float>::Constant(1, 8, 0.25f));

@@ -16,6 +16,11 @@ struct Segment {
   double seconds;
 };
 
+/// Rest and two gestures, the classes of most trainer tests.
+inline const std::vector<std::string> kNames = {"Re", "A", "B"};
+/// Each gesture twice between rests, 2 s a segment: 16 s.
+inline const std::vector<Segment> kSegments = {{0, 2}, {1, 2}, {0, 2}, {2, 2}, {0, 2}, {1, 2}, {0, 2}, {2, 2}};
+
 /// Labels from consecutive segments; sEMG sample k of channel c is
 /// `(c + 1) * (k + 1) * scale`, so that a copied sample names its origin.
 inline io::Recording ramp_recording(const std::vector<Segment>& segments, const std::vector<std::string>& names, int channels,

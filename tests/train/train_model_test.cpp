@@ -7,29 +7,15 @@
 #include "midhmi/models/model_file.hpp"
 #include "midhmi/train/train_model.hpp"
 #include "midhmi_test.hpp"
+#include "small_train_config.hpp"
 #include "synthetic_recordings.hpp"
 
 namespace midhmi::train {
 namespace {
 
-using synthetic::active_channel_recording;
-using synthetic::Segment;
+using namespace synthetic;
 
-const std::vector<std::string> kNames = {"Re", "A", "B"};
-const std::vector<Segment> kSegments = {{0, 2}, {1, 2}, {0, 2}, {2, 2}, {0, 2}, {1, 2}, {0, 2}, {2, 2}};
-
-TrainConfig small_config() {
-  TrainConfig c;
-  c.fusion = models::AdfFusion::emg_only;
-  c.kernel = 3;
-  c.fe_blocks = 1;
-  c.hidden = 16;
-  c.timing = {0.2, 0.1};
-  c.train_force = c.train_stationarity = false;
-  c.adf.optimiser.epochs = 2;
-  c.threads = 1;
-  return c;
-}
+TrainConfig small_config() { return small_adf_config(2, 1); }
 
 TrainData data_with_artefact() {
   TrainData d;

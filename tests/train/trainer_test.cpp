@@ -13,11 +13,7 @@
 namespace midhmi::train {
 namespace {
 
-using synthetic::active_channel_recording;
-using synthetic::Segment;
-
-const std::vector<std::string> kNames = {"Re", "A", "B"};
-const std::vector<Segment> kSegments = {{0, 2}, {1, 2}, {0, 2}, {2, 2}, {0, 2}, {1, 2}, {0, 2}, {2, 2}};
+using namespace synthetic;
 
 Dataset dataset_of(const std::vector<const io::Recording*>& train, const std::vector<const io::Recording*>& test = {}) {
   DatasetOptions o;

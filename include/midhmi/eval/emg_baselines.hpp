@@ -9,6 +9,7 @@
 #include "midhmi/io/recording.hpp"
 #include "midhmi/signal/features.hpp"
 #include "midhmi/signal/windows.hpp"
+#include "midhmi/train/train_model.hpp"
 
 namespace midhmi::eval {
 
@@ -34,6 +35,11 @@ struct BaselineResult {
 };
 
 /// Windows that straddle a label change are left out of training and test.
+/// The subject's sessions as training takes them: its training session, and
+/// its test sessions, each named "subject/session" (the per_recording keys
+/// of the metrics).
+train::TrainData baseline_train_data(const BaselineSubject& subject);
+
 std::vector<BaselineResult> run_baselines(const std::vector<BaselineSubject>& subjects, const BaselineSetup& setup);
 
 /// The Myo Armband Dataset's protocol: train on training0, test on Test0 and Test1.

@@ -90,6 +90,10 @@ struct TrainConfig {
 /// config.preprocessing, or else the paper's band-pass and mains notch at
 /// rates of 1 kHz and above, none below.
 signal::Preprocessing resolve_preprocessing(const TrainConfig& config, double rate_hz);
+/// TrainConfig::preprocessing as a word or a file names it: "auto" (nullopt),
+/// "none" (no filters) or the path of a JSON file. InputError naming `what`
+/// (the option) and the file when it cannot be opened or is not JSON.
+std::optional<nlohmann::json> preprocessing_setting(const std::string& value, const std::string& what);
 
 /// Recordings with the names they are reported under (their files).
 struct RecordingSet {
@@ -153,5 +157,8 @@ struct SplitIndices {
   std::vector<std::size_t> train, validation, test;
 };
 SplitIndices split_by_subject(const std::vector<std::string>& subjects, const std::vector<std::string>& sessions);
+/// The recordings themselves split so (`midhmi train --data`, the Python
+/// train(data=)); a recording without a session name is ordered by its source.
+TrainData split_by_subject(const RecordingSet& all);
 
 }  // namespace midhmi::train
