@@ -13,13 +13,6 @@ namespace {
 
 using namespace test;
 
-template <class Layer>
-StateDict<double> state_of(Layer& layer) {
-  StateDict<double> s;
-  layer.state("", s);
-  return s;
-}
-
 // Random BatchNorm affine parameters, so that the checks do not sit at weight 1, bias 0.
 void perturb_batchnorm(BatchNorm1d<double>& bn, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(0.5, 1.5), v(-0.3, 0.3);
@@ -44,13 +37,7 @@ TEST(BlockGradients, ResBlockInTrainingAndEvalMode) {
     block.set_training(training);
     Matd x = random_batch(4, l, rng);
     const Matd r = random_batch(4, l, rng);
-    auto loss = [&] { return weighted_sum(block.forward(x, l, serial_pool()), r); };
-    const auto s = state_of(block);
-    s.zero_grad();
-    block.forward(x, l, serial_pool());
-    const Matd dx = block.backward(r, serial_pool());
-    EXPECT_TRUE(batch_gradient_matches("x", x, l, dx, loss));
-    check_parameters(s, loss);
+    check_batch_layer(block, "x", x, l, r);
   }
 }
 
@@ -62,14 +49,9 @@ TEST(BlockGradients, FeatureExtractorOfTwoBlocks) {
   fe.init(init);
   Matd x = random_batch(3, l, rng);
   const Matd r = random_batch(3, l, rng);
-  auto loss = [&] { return weighted_sum(fe.forward(x, l, serial_pool()), r); };
   const auto s = state_of(fe);
   EXPECT_EQ(s.entries().size(), 2u * 14u);  // per block: 2 convs x 2, 2 BNs x 5
-  s.zero_grad();
-  fe.forward(x, l, serial_pool());
-  const Matd dx = fe.backward(r, serial_pool());
-  EXPECT_TRUE(batch_gradient_matches("x", x, l, dx, loss));
-  check_parameters(s, loss);
+  check_batch_layer(fe, "x", x, l, r);
   // need_dx = false still gives every parameter gradient.
   const auto before = s.parameters()[0]->grad;
   s.zero_grad();
@@ -87,13 +69,7 @@ TEST(BlockGradients, ChannelAttention) {
   att.init(init);
   Matd f = random_batch(6, l, rng, -2, 2);
   const Matd r = random_batch(6, l, rng);
-  auto loss = [&] { return weighted_sum(att.forward(f, l, serial_pool()), r); };
-  const auto s = state_of(att);
-  s.zero_grad();
-  att.forward(f, l, serial_pool());
-  const Matd df = att.backward(r, serial_pool());
-  EXPECT_TRUE(batch_gradient_matches("f", f, l, df, loss));
-  check_parameters(s, loss);
+  check_batch_layer(att, "f", f, l, r);
 }
 
 TEST(BlockGradients, TemporalAttention) {

@@ -15,13 +15,6 @@ namespace {
 
 using namespace test;
 
-template <class Layer>
-StateDict<double> state_of(Layer& layer) {
-  StateDict<double> s;
-  layer.state("", s);
-  return s;
-}
-
 TEST(LayerGradients, Conv1dOddAndEvenKernels) {
   std::mt19937 rng(1);
   for (int k : {1, 2, 3, 4, 5}) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "midhmi/core/thread_pool.hpp"
 #include "midhmi/nn/train/batch.hpp"
 #include "midhmi/nn/train/parameters.hpp"
 
@@ -141,6 +142,28 @@ inline void check_parameters(const StateDict<double>& state, const std::function
         gradient_matches(e.name, e.tensor->value.data(), e.tensor->value.size(), grads[k], loss, tol, max_checks));
     ++k;
   }
+}
+
+/// A layer's tensors (parameters and buffers), unprefixed.
+template <class Layer>
+StateDict<double> state_of(Layer& layer) {
+  StateDict<double> s;
+  layer.state("", s);
+  return s;
+}
+
+/// The whole check of a layer on a batch: for the loss sum(R * forward(x)),
+/// backward(R) gives the gradient of the input (named `input`) and of every
+/// parameter.
+template <class Layer>
+void check_batch_layer(Layer& layer, const std::string& input, Matd& x, const BatchLayout& l, const Matd& r) {
+  auto loss = [&] { return weighted_sum(layer.forward(x, l, serial_pool()), r); };
+  const auto s = state_of(layer);
+  s.zero_grad();
+  layer.forward(x, l, serial_pool());
+  const Matd dx = layer.backward(r, serial_pool());
+  EXPECT_TRUE(batch_gradient_matches(input, x, l, dx, loss));
+  check_parameters(s, loss);
 }
 
 /// The analytic gradient of a matrix input, flattened as its storage.
