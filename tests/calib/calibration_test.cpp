@@ -26,12 +26,7 @@ Truth offset_only() {
 
 std::string degenerate_message(const OrientationSeries& imu, const OrientationSeries& mocap,
                                const CalibrationOptions& options) {
-  try {
-    calibrate(imu, mocap, options);
-  } catch (const DegenerateData& e) {
-    return e.what();
-  }
-  return "(no DegenerateData thrown)";
+  return test::degenerate_message([&] { calibrate(imu, mocap, options); });
 }
 
 TEST(Calibration, RecoversOffsetExactlyFromNoiseFreeData) {

@@ -3,7 +3,9 @@
 // and clock offset, for the calib tests.
 #include <cmath>
 #include <random>
+#include <string>
 
+#include "midhmi/calib/degenerate_data.hpp"
 #include "midhmi/calib/orientation_series.hpp"
 #include "midhmi/geometry/so3.hpp"
 #include "midhmi_test.hpp"
@@ -12,6 +14,18 @@ namespace midhmi::calib::test {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kTwoPi = 6.283185307179586;
+
+/// The message of the DegenerateData that `fit` throws, for the tests of
+/// what a fit refuses and why.
+template <class Fit>
+std::string degenerate_message(Fit&& fit) {
+  try {
+    fit();
+  } catch (const DegenerateData& e) {
+    return e.what();
+  }
+  return "(no DegenerateData thrown)";
+}
 
 struct Truth {
   Quatd q_offset = Quatd::identity();  // world_q_imuworld

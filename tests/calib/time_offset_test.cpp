@@ -68,12 +68,7 @@ TEST(TimeOffset, SignConventionOnAHandMadeExample) {
 
 std::string degenerate_message(const OrientationSeries& imu, const OrientationSeries& mocap,
                                const TimeOffsetOptions& options = {}) {
-  try {
-    estimate_time_offset(imu, mocap, options);
-  } catch (const DegenerateData& e) {
-    return e.what();
-  }
-  return "(no DegenerateData thrown)";
+  return test::degenerate_message([&] { estimate_time_offset(imu, mocap, options); });
 }
 
 TEST(TimeOffset, RefusesStillStreams) {
