@@ -7,7 +7,6 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include <fstream>
 #include <thread>
 
 #include "arrays.hpp"
@@ -123,16 +122,7 @@ const OptionTable<TrainConfig>& train_options() {
       {"preprocessing",
        [](C& c, py::handle v) {
          if (py::isinstance<py::dict>(v)) return void(c.preprocessing = json_from_python(v));
-         const std::string pre = option_value<std::string>(v, "preprocessing");
-         if (pre == "auto") return void(c.preprocessing.reset());
-         if (pre == "none") return void(c.preprocessing = nlohmann::json::object());
-         std::ifstream in(pre);
-         if (!in) throw InputError("preprocessing " + pre + ": cannot open the file");
-         try {
-           c.preprocessing = nlohmann::json::parse(in);
-         } catch (const nlohmann::json::parse_error& e) {
-           throw InputError("preprocessing " + pre + ": not valid JSON: " + e.what());
-         }
+         c.preprocessing = train::preprocessing_setting(option_value<std::string>(v, "preprocessing"), "preprocessing");
        },
        [](const C& c) { return c.preprocessing ? json_to_python(*c.preprocessing) : py::cast("auto"); },
        "sEMG filters: 'auto' (20-450 Hz band-pass + mains notch at rates >= 1 kHz, none below), 'none', a JSON file or a dict"},
@@ -190,15 +180,6 @@ train::RecordingSet recording_set(py::handle items, const std::string& what) {
   return s;
 }
 
-train::RecordingSet take(const train::RecordingSet& all, const std::vector<std::size_t>& idx) {
-  train::RecordingSet s;
-  for (std::size_t i : idx) {
-    s.recordings.push_back(all.recordings[i]);
-    s.sources.push_back(all.sources[i]);
-  }
-  return s;
-}
-
 // train, validation and test as `midhmi train` takes them: either `data`
 // (split 3:1:1 by session within each subject) or explicit lists.
 train::TrainData train_data(py::handle train, py::handle validation, py::handle test, py::handle data, const std::string& who) {
@@ -207,15 +188,7 @@ train::TrainData train_data(py::handle train, py::handle validation, py::handle 
   if (!data.is_none()) {
     if (!validation.is_none() || !test.is_none()) throw ConfigError(who + ": validation= and test= go with train=, not data=");
     const train::RecordingSet all = recording_set(data, "data");
-    std::vector<std::string> subjects, sessions;
-    for (std::size_t i = 0; i < all.recordings.size(); ++i) {
-      subjects.push_back(all.recordings[i].subject);
-      sessions.push_back(all.recordings[i].session.empty() ? all.sources[i] : all.recordings[i].session);
-    }
-    const auto split = train::split_by_subject(subjects, sessions);
-    d.train = take(all, split.train);
-    d.validation = take(all, split.validation);
-    d.test = take(all, split.test);
+    d = train::split_by_subject(all);
   } else {
     d.train = recording_set(train, "train");
     d.validation = recording_set(validation, "validation");
