@@ -9,9 +9,7 @@ MavDetector::MavDetector(const Params& p, double rate_hz) : p_(p), window_(windo
 
 double MavDetector::statistic(const ImuHistory& recent) const noexcept {
   const std::size_t n = std::min(window_, recent.size());
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::size_t k = 0; k < n; ++k) mean += recent.from_back(k).acc;
-  mean /= double(n);
+  const Eigen::Vector3d mean = mean_acceleration(recent, n);
   double t = 0.0;
   for (std::size_t k = 0; k < n; ++k) t += (recent.from_back(k).acc - mean).squaredNorm();
   return t / double(n);

@@ -9,9 +9,7 @@ ShoeDetector::ShoeDetector(const Params& p, double rate_hz) : p_(p), window_(win
 
 double ShoeDetector::statistic(const ImuHistory& recent) const noexcept {
   const std::size_t n = std::min(window_, recent.size());
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::size_t k = 0; k < n; ++k) mean += recent.from_back(k).acc;
-  mean /= double(n);
+  const Eigen::Vector3d mean = mean_acceleration(recent, n);
   const double norm = mean.norm();
   const Eigen::Vector3d g_dir = norm > 0.0 ? Eigen::Vector3d(p_.gravity * mean / norm) : Eigen::Vector3d::Zero();
   const double inv_a = 1.0 / (p_.sigma_acc * p_.sigma_acc);

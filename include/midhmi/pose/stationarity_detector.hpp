@@ -35,4 +35,8 @@ class StationarityDetector {
 /// that is negative or not finite.
 std::size_t window_length(double window_s, double rate_hz);
 
+/// The mean specific force of the newest `n` samples of `recent` (n >= 1,
+/// at most its size): the gravity estimate of the SHOE and MAV detectors.
+Eigen::Vector3d mean_acceleration(const ImuHistory& recent, std::size_t n) noexcept;
+
 }  // namespace midhmi
