@@ -4,6 +4,8 @@
 #include <ostream>
 #include <sstream>
 
+#include "midhmi/core/number_format.hpp"
+
 namespace midhmi::cli {
 
 namespace {
@@ -27,6 +29,48 @@ Args& Args::option(const std::string& name, const std::string& value_name, const
                    std::optional<std::string> default_value, bool required) {
   order_.push_back(name);
   specs_[name] = Spec{value_name, help, std::move(default_value), required, false};
+  return *this;
+}
+
+Args& Args::option(const std::string& name, const std::string& value_name, const std::string& help, double* target,
+                   bool required) {
+  option(name, value_name, help, required ? std::nullopt : std::optional(format_number(*target)), required);
+  readers_.push_back([this, name, target] { *target = get_double(name); });
+  return *this;
+}
+
+Args& Args::option(const std::string& name, const std::string& value_name, const std::string& help,
+                   std::string* target) {
+  option(name, value_name, help, target->empty() ? std::nullopt : std::optional(*target));
+  readers_.push_back([this, name, target] {
+    if (auto v = get_optional(name)) *target = *v;
+  });
+  return *this;
+}
+
+Args& Args::option(const std::string& name, const std::string& value_name, const std::string& help,
+                   std::optional<std::string>* target) {
+  option(name, value_name, help, *target);
+  readers_.push_back([this, name, target] { *target = get_optional(name); });
+  return *this;
+}
+
+Args& Args::option(const std::string& name, const std::string& value_name, const std::string& help,
+                   std::vector<std::string>* target) {
+  std::optional<std::string> shown;
+  for (const auto& item : *target) shown = (shown ? *shown + "," : "") + item;
+  option(name, value_name, help, shown);
+  readers_.push_back([this, name, target] {
+    if (has(name)) *target = get_list(name);
+  });
+  return *this;
+}
+
+Args& Args::flag(const std::string& name, const std::string& help, bool* target) {
+  flag(name, help);
+  readers_.push_back([this, name, target] {
+    if (has(name)) *target = true;
+  });
   return *this;
 }
 
@@ -84,6 +128,7 @@ bool Args::parse(int argc, char** argv, std::ostream& out) {
   for (std::size_t k = next_positional; k < positionals_.size(); ++k) {
     if (positionals_[k].required) throw UsageError("missing argument " + positionals_[k].name);
   }
+  for (const auto& read : readers_) read();
   return true;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The CLI's tiny argument parser: --name VALUE options, --flag switches,
 // positionals, and a generated --help per subcommand.
+#include <functional>
 #include <iosfwd>
 #include <map>
 #include <optional>
@@ -19,6 +20,9 @@ class UsageError : public std::runtime_error {
 class Args {
  public:
   Args(std::string command, std::string summary);
+  // The bound options' readers refer to this object: it stays where it was made.
+  Args(const Args&) = delete;
+  Args& operator=(const Args&) = delete;
 
   /// --name VALUE. Without a default the option is optional unless `required`.
   Args& option(const std::string& name, const std::string& value_name, const std::string& help,
@@ -26,8 +30,20 @@ class Args {
   Args& required(const std::string& name, const std::string& value_name, const std::string& help) {
     return option(name, value_name, help, std::nullopt, true);
   }
+  /// --name VALUE read into `*target` once parse() succeeds. The default is
+  /// `*target`'s value as the library set it (one source of truth for the
+  /// defaults); an empty string or list shows none and is left as it is.
+  Args& option(const std::string& name, const std::string& value_name, const std::string& help, double* target,
+               bool required = false);
+  Args& option(const std::string& name, const std::string& value_name, const std::string& help, std::string* target);
+  Args& option(const std::string& name, const std::string& value_name, const std::string& help,
+               std::optional<std::string>* target);
+  Args& option(const std::string& name, const std::string& value_name, const std::string& help,
+               std::vector<std::string>* target);
   /// --name, a switch.
   Args& flag(const std::string& name, const std::string& help);
+  /// --name, a switch that sets `*target` to true when given.
+  Args& flag(const std::string& name, const std::string& help, bool* target);
   /// A positional argument, in order.
   Args& positional(const std::string& name, const std::string& help, bool required = true);
   /// Free text appended to --help (examples, column lists).
@@ -67,6 +83,7 @@ class Args {
   std::map<std::string, Spec> specs_;
   std::vector<Positional> positionals_;
   std::map<std::string, std::vector<std::string>> values_;
+  std::vector<std::function<void()>> readers_;  // of the bound options, run at the end of parse()
 };
 
 }  // namespace midhmi::cli

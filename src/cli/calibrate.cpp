@@ -62,24 +62,20 @@ int run_calibrate(int argc, char** argv) {
   Args args("calibrate",
             "Estimate q_offset = world_q_imuworld, the rotation from an IMU's own reference frame to the\n"
             "motion-capture world, by a robust (Huber) least-squares fit on the quaternion manifold.");
+  calib::CalibrationOptions options;  // its defaults are the options' defaults
   args.required("imu", "FILE", "IMU orientations: t, qw, qx, qy, qz (imuworld_q_imubody)")
       .required("mocap", "FILE", "motion-capture orientations: t, qw, qx, qy, qz (world_q_mocapbody)")
-      .flag("estimate-mount", "also estimate q_mount = imubody_q_mocapbody (needs rotation about two or more axes)")
-      .flag("estimate-time-offset", "estimate the clock offset by cross-correlating the angular rates first")
-      .option("huber-deg", "DEG", "Huber scale: residual angles above it count linearly", "2")
-      .option("inlier-deg", "DEG", "residual angle below which a sample counts as an inlier", "5")
-      .option("max-time-offset", "SECONDS", "search range of the clock offset", "0.5")
-      .option("max-gap", "SECONDS", "do not interpolate the motion capture across gaps wider than this", "0.1")
+      .flag("estimate-mount", "also estimate q_mount = imubody_q_mocapbody (needs rotation about two or more axes)",
+            &options.estimate_mount)
+      .flag("estimate-time-offset", "estimate the clock offset by cross-correlating the angular rates first",
+            &options.estimate_time_offset)
+      .option("huber-deg", "DEG", "Huber scale: residual angles above it count linearly", &options.huber_deg)
+      .option("inlier-deg", "DEG", "residual angle below which a sample counts as an inlier", &options.inlier_deg)
+      .option("max-time-offset", "SECONDS", "search range of the clock offset", &options.max_time_offset_s)
+      .option("max-gap", "SECONDS", "do not interpolate the motion capture across gaps wider than this",
+              &options.max_gap_s)
       .epilog(kEpilog);
   if (!args.parse(argc, argv, std::cout)) return 0;
-
-  calib::CalibrationOptions options;
-  options.estimate_mount = args.has("estimate-mount");
-  options.estimate_time_offset = args.has("estimate-time-offset");
-  options.huber_deg = args.get_double("huber-deg");
-  options.inlier_deg = args.get_double("inlier-deg");
-  options.max_time_offset_s = args.get_double("max-time-offset");
-  options.max_gap_s = args.get_double("max-gap");
   for (const char* name : {"huber-deg", "inlier-deg", "max-time-offset", "max-gap"}) {
     if (!(args.get_double(name) > 0)) throw UsageError(std::string("--") + name + " must be positive");
   }

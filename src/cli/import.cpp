@@ -33,34 +33,22 @@ int import_csv(int argc, char** argv) {
             "Imports sEMG from CSV files (one row per sample, columns by header name) into one recording. Several files are "
             "joined in order with 1 s gaps; labels come from one name per file (--file-labels) or a column of gesture "
             "indices (--label-column).");
+  io::CsvImportOptions o;  // its defaults are the options' defaults
   args.positional("FILES", "comma-separated CSV files")
       .required("out", "OUT.h5", "the recording to write")
-      .required("rate", "HZ", "the sEMG sampling rate")
-      .option("columns", "LIST", "sEMG columns by name (default: every column starting with --prefix)")
-      .option("prefix", "TEXT", "sEMG column prefix", "emg")
-      .option("time-column", "NAME", "timestamps in seconds (default: sample index / rate)")
-      .option("file-labels", "LIST", "one gesture name per file")
-      .option("label-column", "NAME", "a column of gesture indices")
-      .option("names", "LIST", "gesture names, in index order")
-      .option("force-column", "NAME", "grasp force in newtons")
-      .option("subject", "NAME", "subject name", "")
-      .option("session", "NAME", "session name", "")
-      .option("device", "NAME", "device description", "csv import")
-      .option("layout", "RxC", "electrode grid, e.g. 4x16", "");
+      .option("rate", "HZ", "the sEMG sampling rate", &o.rate_hz, true)
+      .option("columns", "LIST", "sEMG columns by name (default: every column starting with --prefix)", &o.emg_columns)
+      .option("prefix", "TEXT", "sEMG column prefix", &o.emg_prefix)
+      .option("time-column", "NAME", "timestamps in seconds (default: sample index / rate)", &o.time_column)
+      .option("file-labels", "LIST", "one gesture name per file", &o.file_labels)
+      .option("label-column", "NAME", "a column of gesture indices", &o.label_column)
+      .option("names", "LIST", "gesture names, in index order", &o.names)
+      .option("force-column", "NAME", "grasp force in newtons", &o.force_column)
+      .option("subject", "NAME", "subject name", &o.subject)
+      .option("session", "NAME", "session name", &o.session)
+      .option("device", "NAME", "device description", &o.device)
+      .option("layout", "RxC", "electrode grid, e.g. 4x16", &o.layout);
   if (!args.parse(argc, argv, std::cout)) return 0;
-  io::CsvImportOptions o;
-  o.rate_hz = args.get_double("rate");
-  o.emg_columns = args.get_list("columns");
-  o.emg_prefix = args.get("prefix");
-  o.time_column = args.get_optional("time-column");
-  o.label_column = args.get_optional("label-column");
-  o.file_labels = args.get_list("file-labels");
-  o.names = args.get_list("names");
-  o.force_column = args.get_optional("force-column");
-  o.subject = args.get("subject");
-  o.session = args.get("session");
-  o.device = args.get("device");
-  o.layout = args.get("layout");
   std::vector<std::filesystem::path> files;
   for (const auto& f : args.get_list("FILES")) files.emplace_back(f);
   io::write_recording(args.get("out"), io::import_csv(files, o));
