@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "midhmi/geometry/so3.hpp"
+#include "midhmi/pose/attitude_filter.hpp"
 
 namespace midhmi {
 
@@ -120,22 +121,14 @@ void ZuptEkf::accumulate_levelling(const InertialInput& in) noexcept {
     yaw_source_ = in.nav_q_body;
   }
   if (!in.stationary || init_elapsed_ >= p_.init_time_s) {
-    const Quatd level = level_attitude(init_f_, yaw_of(yaw_source_, init_f_));
+    const Quatd level = AttitudeFilter::level_from_gravity(init_f_, yaw_of(yaw_source_, init_f_));
     initialise(level, Eigen::Vector3d::Zero(), p_.seed_gyro_bias_at_rest ? init_w_ : Eigen::Vector3d::Zero());
     s_.nav_q_body = level;
   }
 }
 
-Quatd ZuptEkf::level_attitude(const Eigen::Vector3d& f, double yaw) noexcept {
-  const double roll = std::atan2(f.y(), f.z());
-  const double pitch = std::atan2(-f.x(), std::hypot(f.y(), f.z()));
-  return Quatd::from_axis_angle(Eigen::Vector3d::UnitZ(), yaw) *
-         Quatd::from_axis_angle(Eigen::Vector3d::UnitY(), pitch) *
-         Quatd::from_axis_angle(Eigen::Vector3d::UnitX(), roll);
-}
-
 double ZuptEkf::yaw_of(const Quatd& source, const Eigen::Vector3d& f) noexcept {
-  const Quatd d = source * level_attitude(f, 0.0).inverse();
+  const Quatd d = source * AttitudeFilter::level_from_gravity(f, 0.0).inverse();
   return 2.0 * std::atan2(d.z(), d.w());
 }
 

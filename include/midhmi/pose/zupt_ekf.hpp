@@ -124,9 +124,6 @@ class ZuptEkf final : public PositionEstimator {
  private:
   void accumulate_levelling(const InertialInput& in) noexcept;
 
-  // The attitude with the given yaw whose "up" matches the specific force at rest.
-  static Quatd level_attitude(const Eigen::Vector3d& f, double yaw) noexcept;
-
   // The yaw of the attitude source: the twist about z of source * level^-1.
   static double yaw_of(const Quatd& source, const Eigen::Vector3d& f) noexcept;
 
