@@ -138,6 +138,15 @@ struct RecordingWriter::Impl {
     return streams.emplace(name, std::move(s)).first->second;
   }
 
+  // A stream sampled at `rate_hz`: chunks of about a second of its widest
+  // row, each written (and flushed) once full.
+  Stream& new_sampled_stream(const std::string& name, double rate_hz, std::size_t widest_row_bytes) {
+    Stream& s = new_stream(name, rate_hz, true);
+    s.chunk_rows = chunk_rows_for(rate_hz, widest_row_bytes);
+    s.write_rows = s.chunk_rows;
+    return s;
+  }
+
   // Adds an extendible [0] or [0, width] dataset to a stream.
   Column& add_column(Stream& s, const std::string& name, std::size_t width, bool matrix, hid_t file_type,
                      hid_t mem_type, std::size_t elem, const void* fill) {
@@ -316,10 +325,8 @@ void RecordingWriter::declare_emg(int channels, double rate_hz, std::string layo
   r.emg = std::move(probe);
   validate_recording(r, w.source());
 
-  Stream& s = w.new_stream("emg", rate_hz, true);
+  Stream& s = w.new_sampled_stream("emg", rate_hz, std::size_t(channels) * sizeof(float));
   s.channels = channels;
-  s.chunk_rows = chunk_rows_for(rate_hz, std::size_t(channels) * sizeof(float));
-  s.write_rows = s.chunk_rows;
   h5::write_attr(s.group.get(), "/emg", "layout", layout, w.where);
   h5::write_attr(s.group.get(), "/emg", "pitch_mm", pitch_mm, w.where);
   w.add_column(s, "data", std::size_t(channels), true, H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, sizeof(float), &kNaNf);
@@ -335,9 +342,7 @@ void RecordingWriter::declare_imu(std::string_view name, double rate_hz, Gravity
              "' (expected 'imu_hand' or 'imu_forearm')");
   w.declarable("declare_imu", name);
   checks::rate(w.source(), name, rate_hz);
-  Stream& s = w.new_stream(std::string(name), rate_hz, true);
-  s.chunk_rows = chunk_rows_for(rate_hz, 4 * sizeof(double));
-  s.write_rows = s.chunk_rows;
+  Stream& s = w.new_sampled_stream(std::string(name), rate_hz, 4 * sizeof(double));
   if (acc) {
     Column& c = w.add_f64(s, "acc", 3, true);
     h5::write_attr(c.ds.get(), c.path, "gravity", to_string(gravity), w.where);
@@ -352,9 +357,7 @@ void RecordingWriter::declare_force(double rate_hz) {
   Impl& w = *impl_;
   w.declarable("declare_force", "force");
   checks::rate(w.source(), "force", rate_hz);
-  Stream& s = w.new_stream("force", rate_hz, true);
-  s.chunk_rows = chunk_rows_for(rate_hz, sizeof(double));
-  s.write_rows = s.chunk_rows;
+  Stream& s = w.new_sampled_stream("force", rate_hz, sizeof(double));
   w.add_f64(s, "value", 1, false);
   w.add_f64(s, "t", 1, false);
 }
@@ -364,9 +367,7 @@ void RecordingWriter::declare_mocap(double rate_hz) {
   Impl& w = *impl_;
   w.declarable("declare_mocap", "mocap");
   checks::rate(w.source(), "mocap", rate_hz);
-  Stream& s = w.new_stream("mocap", rate_hz, true);
-  s.chunk_rows = chunk_rows_for(rate_hz, 4 * sizeof(double));
-  s.write_rows = s.chunk_rows;
+  Stream& s = w.new_sampled_stream("mocap", rate_hz, 4 * sizeof(double));
   w.add_f64(s, "position", 3, true);
   w.add_f64(s, "quat", 4, true);
   w.add_f64(s, "t", 1, false);
