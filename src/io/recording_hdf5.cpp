@@ -121,6 +121,30 @@ std::vector<std::string> strings_of(const OpenAttr& a, std::size_t count, const 
   return out;
 }
 
+// Rows [first, first + rows) of a dataset, whole in its other dimensions: the
+// dataset's space with that block selected, and a memory space of the block's
+// shape. None for a block without elements, which HDF5 rejects as a selection.
+struct RowBlock {
+  Space file;
+  Space mem;
+};
+std::optional<RowBlock> select_rows(hid_t dataset, hsize_t first, hsize_t rows, const std::string& what,
+                                    const Where& where) {
+  Space file_space(check(H5Dget_space(dataset), where, what));
+  const int rank = check(H5Sget_simple_extent_ndims(file_space.get()), where, what);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank)), start(std::size_t(rank), 0);
+  check(H5Sget_simple_extent_dims(file_space.get(), dims.data(), nullptr), where, what);
+  start[0] = first;
+  dims[0] = rows;
+  for (hsize_t d : dims) {
+    if (d == 0) return std::nullopt;
+  }
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, dims.data(), nullptr), where,
+        what);
+  Space mem_space(check(H5Screate_simple(rank, dims.data(), nullptr), where, what));
+  return RowBlock{std::move(file_space), std::move(mem_space)};
+}
+
 }  // namespace
 
 std::string last_error() {
@@ -201,16 +225,9 @@ void write_rows(hid_t dataset, const std::string& path, hsize_t first, hsize_t r
                 const Where& where) {
   if (rows == 0) return;
   const std::string what = "cannot write dataset '" + path + "'";
-  Space file_space(check(H5Dget_space(dataset), where, what));
-  const int rank = check(H5Sget_simple_extent_ndims(file_space.get()), where, what);
-  std::vector<hsize_t> dims(static_cast<std::size_t>(rank)), start(std::size_t(rank), 0);
-  check(H5Sget_simple_extent_dims(file_space.get(), dims.data(), nullptr), where, what);
-  start[0] = first;
-  dims[0] = rows;
-  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, dims.data(), nullptr), where,
-        what);
-  Space mem_space(check(H5Screate_simple(rank, dims.data(), nullptr), where, what));
-  check(H5Dwrite(dataset, mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, data), where, what);
+  const auto block = select_rows(dataset, first, rows, what, where);
+  if (!block) return;  // nothing to write
+  check(H5Dwrite(dataset, mem_type, block->mem.get(), block->file.get(), H5P_DEFAULT, data), where, what);
 }
 
 bool has_link(hid_t parent, const std::string& name) { return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0; }
@@ -329,18 +346,9 @@ std::optional<std::vector<std::string>> read_string_array_attr(hid_t obj, const 
 void read_rows(hid_t dataset, const std::string& path, hsize_t rows, hid_t mem_type, void* out, const Where& where) {
   if (rows == 0) return;
   const std::string what = "cannot read dataset '" + path + "'";
-  Space file_space(check(H5Dget_space(dataset), where, what));
-  const int rank = check(H5Sget_simple_extent_ndims(file_space.get()), where, what);
-  std::vector<hsize_t> dims(static_cast<std::size_t>(rank)), start(std::size_t(rank), 0);
-  check(H5Sget_simple_extent_dims(file_space.get(), dims.data(), nullptr), where, what);
-  dims[0] = rows;
-  for (hsize_t d : dims) {
-    if (d == 0) return;  // nothing to read, and HDF5 rejects empty selections
-  }
-  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, dims.data(), nullptr), where,
-        what);
-  Space mem_space(check(H5Screate_simple(rank, dims.data(), nullptr), where, what));
-  check(H5Dread(dataset, mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, out), where, what);
+  const auto block = select_rows(dataset, 0, rows, what, where);
+  if (!block) return;  // nothing to read
+  check(H5Dread(dataset, mem_type, block->mem.get(), block->file.get(), H5P_DEFAULT, out), where, what);
 }
 
 namespace {
