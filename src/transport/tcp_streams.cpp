@@ -33,6 +33,16 @@ milliseconds until(Clock::time_point deadline, milliseconds cap) {
   return std::clamp(left, milliseconds(0), cap);
 }
 
+// The idle limit `idle` (0: none) of a connection last heard from at
+// `last_rx`: true when its silence has reached the limit and it must close;
+// otherwise `timeout` is cut to end at the limit, so that it closes on time.
+bool idle_expired(Clock::time_point last_rx, milliseconds idle, milliseconds& timeout) {
+  if (idle.count() <= 0) return false;
+  if (Clock::now() - last_rx >= idle) return true;
+  timeout = std::min(timeout, until(last_rx + idle, timeout));
+  return false;
+}
+
 class TcpClientSource final : public ByteSource {
  public:
   explicit TcpClientSource(const Endpoint& e) : e_(e), idle_(idle_limit(e)), conn_(e, milliseconds(0)) { conn_.ensure(milliseconds(0)); }
@@ -46,13 +56,10 @@ class TcpClientSource final : public ByteSource {
       seen_connects_ = conn_.connects();
       last_rx_ = conn_.connected_at();
     }
-    if (idle_.count() > 0) {
-      if (Clock::now() - last_rx_ >= idle_) {
-        conn_.drop();
-        ++counters_.idle_closed;
-        return 0;
-      }
-      timeout = std::min(timeout, until(last_rx_ + idle_, timeout));
+    if (idle_expired(last_rx_, idle_, timeout)) {
+      conn_.drop();
+      ++counters_.idle_closed;
+      return 0;
     }
     if (!readable(conn_.fd(), timeout)) return 0;
     const ssize_t n = ::recv(conn_.fd(), b.data(), b.size(), 0);
@@ -102,13 +109,10 @@ class TcpListenSource final : public ByteSource {
       if (!waiting_.empty()) serve_next();
       return 0;
     }
-    if (idle_.count() > 0) {
-      if (Clock::now() - last_rx_ >= idle_) {
-        client_.reset();
-        ++counters_.idle_closed;
-        return 0;
-      }
-      timeout = std::min(timeout, until(last_rx_ + idle_, timeout));
+    if (idle_expired(last_rx_, idle_, timeout)) {
+      client_.reset();
+      ++counters_.idle_closed;
+      return 0;
     }
     pollfd p[2] = {{client_.get(), POLLIN, 0}, {listener_.get(), POLLIN, 0}};
     if (::poll(p, 2, int(timeout.count())) <= 0) return 0;
