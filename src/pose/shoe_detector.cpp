@@ -1,14 +1,13 @@
 #include "midhmi/pose/shoe_detector.hpp"
 
 #include <Eigen/Core>
-#include <algorithm>
 
 namespace midhmi {
 
-ShoeDetector::ShoeDetector(const Params& p, double rate_hz) : p_(p), window_(window_length(p.window_s, rate_hz)) {}
+ShoeDetector::ShoeDetector(const Params& p, double rate_hz) : WindowedDetector(p.window_s, rate_hz, p.threshold), p_(p) {}
 
 double ShoeDetector::statistic(const ImuHistory& recent) const noexcept {
-  const std::size_t n = std::min(window_, recent.size());
+  const std::size_t n = samples_in(recent);
   const Eigen::Vector3d mean = mean_acceleration(recent, n);
   const double norm = mean.norm();
   const Eigen::Vector3d g_dir = norm > 0.0 ? Eigen::Vector3d(p_.gravity * mean / norm) : Eigen::Vector3d::Zero();
@@ -20,7 +19,5 @@ double ShoeDetector::statistic(const ImuHistory& recent) const noexcept {
   }
   return t / double(n);
 }
-
-bool ShoeDetector::is_stationary(const ImuHistory& recent) noexcept { return statistic(recent) < p_.threshold; }
 
 }  // namespace midhmi

@@ -16,6 +16,9 @@ std::size_t window_length(double window_s, double rate_hz) {
   return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(window_s * rate_hz)));
 }
 
+WindowedDetector::WindowedDetector(double window_s, double rate_hz, double threshold)
+    : window_(window_length(window_s, rate_hz)), threshold_(threshold) {}
+
 Eigen::Vector3d mean_acceleration(const ImuHistory& recent, std::size_t n) noexcept {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < n; ++k) mean += recent.from_back(k).acc;

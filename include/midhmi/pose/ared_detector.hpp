@@ -7,7 +7,7 @@
 namespace midhmi {
 
 /// At rest while the RMS angular rate over the newest window stays below a threshold.
-class AredDetector final : public StationarityDetector {
+class AredDetector final : public WindowedDetector {
  public:
   /// The window and the threshold on the RMS rate.
   struct Params {
@@ -18,16 +18,10 @@ class AredDetector final : public StationarityDetector {
   /// ConfigError when window_length() rejects `p.window_s` at `rate_hz` (the IMU's sampling rate, Hz).
   AredDetector(const Params& p, double rate_hz);
 
-  std::size_t window_samples() const noexcept override { return window_; }
   std::string_view name() const noexcept override { return "ared"; }
 
   /// Mean squared angular rate over the window, (rad/s)^2.
-  double statistic(const ImuHistory& recent) const noexcept;
-  bool is_stationary(const ImuHistory& recent) noexcept override;
-
- private:
-  Params p_;
-  std::size_t window_;
+  double statistic(const ImuHistory& recent) const noexcept override;
 };
 
 }  // namespace midhmi

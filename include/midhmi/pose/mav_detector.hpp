@@ -7,7 +7,7 @@
 namespace midhmi {
 
 /// At rest while the specific force's variance over the newest window stays below a threshold.
-class MavDetector final : public StationarityDetector {
+class MavDetector final : public WindowedDetector {
  public:
   /// The window and the threshold, as a standard deviation.
   struct Params {
@@ -18,16 +18,10 @@ class MavDetector final : public StationarityDetector {
   /// ConfigError when window_length() rejects `p.window_s` at `rate_hz` (the IMU's sampling rate, Hz).
   MavDetector(const Params& p, double rate_hz);
 
-  std::size_t window_samples() const noexcept override { return window_; }
   std::string_view name() const noexcept override { return "mav"; }
 
   /// Total variance of the acceleration over the window, (m/s^2)^2.
-  double statistic(const ImuHistory& recent) const noexcept;
-  bool is_stationary(const ImuHistory& recent) noexcept override;
-
- private:
-  Params p_;
-  std::size_t window_;
+  double statistic(const ImuHistory& recent) const noexcept override;
 };
 
 }  // namespace midhmi

@@ -12,7 +12,7 @@
 namespace midhmi {
 
 /// SHOE (Skog et al. 2010): the likelihood-ratio test that the IMU is at rest, over the newest window.
-class ShoeDetector final : public StationarityDetector {
+class ShoeDetector final : public WindowedDetector {
  public:
   /// Noise levels that weight the test, the threshold on T, and the window.
   struct Params {
@@ -29,18 +29,15 @@ class ShoeDetector final : public StationarityDetector {
   /// ConfigError when window_length() rejects `p.window_s` at `rate_hz` (the IMU's sampling rate, Hz).
   ShoeDetector(const Params& p, double rate_hz);
 
-  std::size_t window_samples() const noexcept override { return window_; }
   std::string_view name() const noexcept override { return "shoe"; }
 
   /// The test statistic T over the newest window (or what is there).
-  double statistic(const ImuHistory& recent) const noexcept;
+  double statistic(const ImuHistory& recent) const noexcept override;
 
-  bool is_stationary(const ImuHistory& recent) noexcept override;
   const Params& params() const noexcept { return p_; }  ///< as constructed
 
  private:
   Params p_;
-  std::size_t window_;
 };
 
 }  // namespace midhmi

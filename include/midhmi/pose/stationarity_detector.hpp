@@ -3,6 +3,7 @@
 // classical SHOE, ARED and moving-variance tests, external labels, and the
 // stationarity MLP of the model contract (models/stationarity_mlp.hpp),
 // which reads the newest six samples.
+#include <algorithm>
 #include <cstddef>
 #include <string_view>
 
@@ -28,6 +29,28 @@ class StationarityDetector {
   virtual void reset() noexcept {}
   /// The name the CLI and the configuration files use ("shoe", "ared", "mav", "labels", "mlp").
   virtual std::string_view name() const noexcept = 0;
+};
+
+/// The classical tests (SHOE, ARED, MAV): a statistic over the newest window,
+/// stationary while it stays below a threshold.
+class WindowedDetector : public StationarityDetector {
+ public:
+  std::size_t window_samples() const noexcept final { return window_; }
+  /// The test statistic over the newest window_samples() samples (or what is there).
+  virtual double statistic(const ImuHistory& recent) const noexcept = 0;
+  bool is_stationary(const ImuHistory& recent) noexcept final { return statistic(recent) < threshold_; }
+
+ protected:
+  /// ConfigError when window_length() rejects `window_s` at `rate_hz` (the IMU's
+  /// sampling rate, Hz); `threshold` is on statistic().
+  WindowedDetector(double window_s, double rate_hz, double threshold);
+
+  /// The samples of the newest window that `recent` holds (1 .. window_samples()).
+  std::size_t samples_in(const ImuHistory& recent) const noexcept { return std::min(window_, recent.size()); }
+
+ private:
+  std::size_t window_;
+  double threshold_;
 };
 
 /// A window given in seconds as a sample count at `rate_hz` (at least 1).
