@@ -1,5 +1,7 @@
 #include "midhmi/models/network_config.hpp"
 
+#include <initializer_list>
+
 namespace midhmi::models {
 namespace {
 
@@ -30,6 +32,18 @@ std::string get_string(const json& j, const std::string& network, const char* ke
   return j.at(key).get<std::string>();
 }
 
+// The "fusion" key: the name (as to_string writes it) of one of `choices`.
+template <class Fusion>
+Fusion get_fusion(const json& j, const std::string& network, std::initializer_list<Fusion> choices) {
+  const std::string f = get_string(j, network, "fusion", "dual");
+  std::string names;
+  for (const Fusion c : choices) {
+    if (f == to_string(c)) return c;
+    names += (names.empty() ? "" : ", ") + to_string(c);
+  }
+  fail(network, "fusion", "'" + f + "' is not one of " + names);
+}
+
 void check_odd(const std::string& network, const char* key, int k) {
   if (k % 2 == 0) fail(network, key, "must be odd so that windows keep their length (got " + std::to_string(k) + ")");
 }
@@ -55,12 +69,7 @@ AdfConfig AdfConfig::from_json(const json& j, const std::string& network) {
   c.attention = get_bool(j, network, "attention", c.attention);
   c.reduction = get_int(j, network, "reduction", c.reduction, 1);
   c.hidden = get_int(j, network, "hidden", c.hidden, 1);
-  const std::string f = get_string(j, network, "fusion", "dual");
-  if (f == "dual") c.fusion = AdfFusion::dual;
-  else if (f == "data") c.fusion = AdfFusion::data;
-  else if (f == "feature") c.fusion = AdfFusion::feature;
-  else if (f == "emg_only") c.fusion = AdfFusion::emg_only;
-  else fail(network, "fusion", "'" + f + "' is not one of dual, data, feature, emg_only");
+  c.fusion = get_fusion(j, network, {AdfFusion::dual, AdfFusion::data, AdfFusion::feature, AdfFusion::emg_only});
   c.validate(network);
   return c;
 }
@@ -89,10 +98,7 @@ McfConfig McfConfig::from_json(const json& j, const std::string& network) {
   c.attention = get_bool(j, network, "attention", c.attention);
   c.temporal_kernel = get_int(j, network, "temporal_kernel", c.temporal_kernel, 1);
   c.lstm_hidden = get_int(j, network, "lstm_hidden", c.lstm_hidden, 1);
-  const std::string f = get_string(j, network, "fusion", "dual");
-  if (f == "dual") c.fusion = McfFusion::dual;
-  else if (f == "emg_only") c.fusion = McfFusion::emg_only;
-  else fail(network, "fusion", "'" + f + "' is not one of dual, emg_only");
+  c.fusion = get_fusion(j, network, {McfFusion::dual, McfFusion::emg_only});
   c.validate(network);
   return c;
 }
