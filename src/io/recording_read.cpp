@@ -320,6 +320,22 @@ class Reader {
     if (m.rows() > Eigen::Index(n)) m.conservativeResize(Eigen::Index(n), m.cols());
   }
 
+  // The first of `rows` rows with a NaN in column `v` or `m` (a matrix of no
+  // rows is an absent column: no bound).
+  static hsize_t first_nan_row(const std::vector<double>& v, hsize_t rows) { return first_nan(v.data(), rows, 1); }
+  template <class T>
+  static hsize_t first_nan_row(const Rows<T>& m, hsize_t rows) {
+    return m.rows() > 0 ? first_nan(m.data(), rows, hsize_t(m.cols())) : rows;
+  }
+
+  // A stream of float columns: it ends before the first row that a NaN in any
+  // column shows unwritten (trim_unwritten), and every column is cut there.
+  template <class... Columns>
+  void trim_unwritten_rows(const std::string& stream, hsize_t& n, Columns&... columns) {
+    trim_unwritten(stream, n, [&](hsize_t rows) { return std::min({first_nan_row(columns, rows)...}); });
+    (keep_rows(columns, n), ...);
+  }
+
   EmgStream read_emg(hid_t g) {
     EmgStream s;
     s.rate_hz = rate(g, "emg");
@@ -330,11 +346,7 @@ class Reader {
     hsize_t n = common_rows("emg", {&data, &t});
     s.t = vec(t, n);
     s.data = mat<float>(data, n);
-    trim_unwritten("emg", n, [&](hsize_t rows) {
-      return std::min(first_nan(s.t.data(), rows, 1), first_nan(s.data.data(), rows, data.width()));
-    });
-    keep_rows(s.t, n);
-    keep_rows(s.data, n);
+    trim_unwritten_rows("emg", n, s.t, s.data);
     return s;
   }
 
@@ -363,15 +375,7 @@ class Reader {
     if (acc) s.acc = mat<double>(*acc, n);
     if (gyro) s.gyro = mat<double>(*gyro, n);
     if (quat) s.quat = mat<double>(*quat, n);
-    trim_unwritten(name, n, [&](hsize_t rows) {
-      hsize_t keep = first_nan(s.t.data(), rows, 1);
-      for (const Rows<double>* m : {&s.acc, &s.gyro, &s.quat}) {
-        if (m->rows() > 0) keep = std::min(keep, first_nan(m->data(), rows, hsize_t(m->cols())));
-      }
-      return keep;
-    });
-    keep_rows(s.t, n);
-    for (Rows<double>* m : {&s.acc, &s.gyro, &s.quat}) keep_rows(*m, n);
+    trim_unwritten_rows(name, n, s.t, s.acc, s.gyro, s.quat);
     return s;
   }
 
@@ -383,11 +387,7 @@ class Reader {
     hsize_t n = common_rows("force", {&value, &t});
     s.t = vec(t, n);
     s.value = vec(value, n);
-    trim_unwritten("force", n, [&](hsize_t rows) {
-      return std::min(first_nan(s.t.data(), rows, 1), first_nan(s.value.data(), rows, 1));
-    });
-    keep_rows(s.t, n);
-    keep_rows(s.value, n);
+    trim_unwritten_rows("force", n, s.t, s.value);
     return s;
   }
 
@@ -401,13 +401,7 @@ class Reader {
     s.t = vec(t, n);
     s.position = mat<double>(position, n);
     s.quat = mat<double>(quat, n);
-    trim_unwritten("mocap", n, [&](hsize_t rows) {
-      return std::min(
-          {first_nan(s.t.data(), rows, 1), first_nan(s.position.data(), rows, 3), first_nan(s.quat.data(), rows, 4)});
-    });
-    keep_rows(s.t, n);
-    keep_rows(s.position, n);
-    keep_rows(s.quat, n);
+    trim_unwritten_rows("mocap", n, s.t, s.position, s.quat);
     return s;
   }
 
