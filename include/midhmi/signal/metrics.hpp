@@ -59,6 +59,14 @@ inline void check_confusion(const Eigen::MatrixXi& c, const char* metric) {
 
 inline double ratio_or_zero(double num, double den) noexcept { return den > 0.0 ? num / den : 0.0; }
 
+// Per class k: confusion(k, k) / totals[k], 0 where the total is 0; with the
+// row sums the recall, with the column sums the precision.
+inline Eigen::VectorXd diagonal_share(const Eigen::MatrixXi& confusion, const Eigen::VectorXi& totals) {
+  Eigen::VectorXd out(confusion.rows());
+  for (Eigen::Index k = 0; k < out.size(); ++k) out[k] = ratio_or_zero(confusion(k, k), totals[k]);
+  return out;
+}
+
 }  // namespace detail
 
 /// CA: the fraction of predictions equal to the true label.
@@ -88,19 +96,13 @@ inline Eigen::MatrixXi confusion_matrix(const std::vector<int>& y_true, const st
 /// Per class: correct / true samples of the class (0 for an absent class).
 inline Eigen::VectorXd recall(const Eigen::MatrixXi& confusion) {
   detail::check_confusion(confusion, "RECALL");
-  Eigen::VectorXd r(confusion.rows());
-  for (Eigen::Index k = 0; k < r.size(); ++k)
-    r[k] = detail::ratio_or_zero(confusion(k, k), confusion.row(k).sum());
-  return r;
+  return detail::diagonal_share(confusion, confusion.rowwise().sum());
 }
 
 /// Per class: correct / predictions of the class (0 if never predicted).
 inline Eigen::VectorXd precision(const Eigen::MatrixXi& confusion) {
   detail::check_confusion(confusion, "PREC");
-  Eigen::VectorXd p(confusion.rows());
-  for (Eigen::Index k = 0; k < p.size(); ++k)
-    p[k] = detail::ratio_or_zero(confusion(k, k), confusion.col(k).sum());
-  return p;
+  return detail::diagonal_share(confusion, confusion.colwise().sum().transpose());
 }
 
 /// Per class: the harmonic mean of precision and recall (0 when both are 0).
