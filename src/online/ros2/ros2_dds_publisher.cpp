@@ -47,6 +47,22 @@ constexpr int kDepth = 10;
 // subscriber far behind costs a refused message, never a stalled decoder.
 constexpr dds_duration_t kMaxBlocking = 0;
 
+// Takes every sample waiting on `reader`, `Batch` at a time on loan, and
+// hands each with its info to `on_sample`; each batch's loan is returned
+// before the next is taken.
+template <std::size_t Batch, class OnSample>
+void take_all(dds_entity_t reader, OnSample&& on_sample) {
+  void* samples[Batch] = {};
+  dds_sample_info_t infos[Batch];
+  for (;;) {
+    const dds_return_t n = dds_take(reader, samples, infos, Batch, Batch);
+    if (n <= 0) break;
+    for (dds_return_t i = 0; i < n; ++i) on_sample(samples[i], infos[i]);
+    dds_return_loan(reader, samples, n);
+    if (n < dds_return_t(Batch)) break;
+  }
+}
+
 // (domain, namespace) pairs published by this process: a second publisher
 // on the same names is refused rather than doubling every command.
 std::mutex& claims_mutex() {
@@ -305,69 +321,53 @@ struct Ros2Publisher::Impl {
 
   std::optional<RobotPose> take_robot_pose() {
     std::optional<RobotPose> newest;
-    void* samples[8] = {};
-    dds_sample_info_t infos[8];
-    for (;;) {
-      const dds_return_t n = dds_take(robot_reader, samples, infos, 8, 8);
-      if (n <= 0) break;
-      for (dds_return_t i = 0; i < n; ++i) {
-        if (!infos[i].valid_data) continue;
-        const auto& m = *static_cast<const geometry_msgs_msg_dds__PoseStamped_*>(samples[i]);
-        const std::string_view frame = m.header.frame_id ? m.header.frame_id : "";
-        const auto& p = m.pose.position;
-        const auto& o = m.pose.orientation;
-        if (!frame.empty() && frame != options.frame_id) {
-          ++counters.rejected_poses;
-          if (reported_frames.insert(std::string(frame)).second)
-            warnings.push_back("ROS 2: robot pose refused: frame '" + std::string(frame) + "' on " + robot_pose_topic + ", expected '" +
-                               options.frame_id + "' (the frame of the targets)");
-          continue;
-        }
-        if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
-          reject("position not finite");
-          continue;
-        }
-        const double norm = std::sqrt(o.w * o.w + o.x * o.x + o.y * o.y + o.z * o.z);
-        const auto q = Quatd::try_from_wxyz(o.w, o.x, o.y, o.z);
-        if (!q || std::abs(norm - 1.0) > 0.1) {
-          reject("orientation (x, y, z, w) = (" + std::to_string(o.x) + ", " + std::to_string(o.y) + ", " + std::to_string(o.z) +
-                 ", " + std::to_string(o.w) + ") is not a unit quaternion");
-          continue;
-        }
-        newest = RobotPose{Eigen::Vector3d(p.x, p.y, p.z), *q, double(m.header.stamp.sec) + 1e-9 * double(m.header.stamp.nanosec)};
-        ++counters.robot_poses;
+    take_all<8>(robot_reader, [&](void* sample, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      const auto& m = *static_cast<const geometry_msgs_msg_dds__PoseStamped_*>(sample);
+      const std::string_view frame = m.header.frame_id ? m.header.frame_id : "";
+      const auto& p = m.pose.position;
+      const auto& o = m.pose.orientation;
+      if (!frame.empty() && frame != options.frame_id) {
+        ++counters.rejected_poses;
+        if (reported_frames.insert(std::string(frame)).second)
+          warnings.push_back("ROS 2: robot pose refused: frame '" + std::string(frame) + "' on " + robot_pose_topic + ", expected '" +
+                             options.frame_id + "' (the frame of the targets)");
+        return;
       }
-      dds_return_loan(robot_reader, samples, n);
-      if (n < 8) break;
-    }
+      if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
+        reject("position not finite");
+        return;
+      }
+      const double norm = std::sqrt(o.w * o.w + o.x * o.x + o.y * o.y + o.z * o.z);
+      const auto q = Quatd::try_from_wxyz(o.w, o.x, o.y, o.z);
+      if (!q || std::abs(norm - 1.0) > 0.1) {
+        reject("orientation (x, y, z, w) = (" + std::to_string(o.x) + ", " + std::to_string(o.y) + ", " + std::to_string(o.z) +
+               ", " + std::to_string(o.w) + ") is not a unit quaternion");
+        return;
+      }
+      newest = RobotPose{Eigen::Vector3d(p.x, p.y, p.z), *q, double(m.header.stamp.sec) + 1e-9 * double(m.header.stamp.nanosec)};
+      ++counters.robot_poses;
+    });
     return newest;
   }
 
   // Writers of other participants on these topics, from DDS discovery.
   void check_writers() {
-    void* samples[16] = {};
-    dds_sample_info_t infos[16];
-    for (;;) {
-      const dds_return_t n = dds_take(publications, samples, infos, 16, 16);
-      if (n <= 0) break;
-      for (dds_return_t i = 0; i < n; ++i) {
-        if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
-        const auto& e = *static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
-        if (same_participant(e.participant_key, participant_guid) || !e.topic_name) continue;
-        const std::string topic = e.topic_name, type = e.type_name ? e.type_name : "";
-        const std::string writer = guid_text(e.key);
-        if (topic == robot_pose_topic) {
-          check_robot_pose_writer(e, type, writer);
-          continue;
-        }
-        const auto* ours = std::find(std::begin(dds_topics), std::end(dds_topics), topic);
-        if (ours == std::end(dds_topics) || !reported_writers.insert(writer).second) continue;
-        warnings.push_back("ROS 2: another DDS writer (" + writer + ", type " + type + ") also publishes " + topic + " on domain " +
-                           std::to_string(domain_id) + ": subscribers receive both; is a second midhmi running with this namespace?");
+    take_all<16>(publications, [&](void* sample, const dds_sample_info_t& info) {
+      if (!info.valid_data || info.instance_state != DDS_IST_ALIVE) return;
+      const auto& e = *static_cast<const dds_builtintopic_endpoint_t*>(sample);
+      if (same_participant(e.participant_key, participant_guid) || !e.topic_name) return;
+      const std::string topic = e.topic_name, type = e.type_name ? e.type_name : "";
+      const std::string writer = guid_text(e.key);
+      if (topic == robot_pose_topic) {
+        check_robot_pose_writer(e, type, writer);
+        return;
       }
-      dds_return_loan(publications, samples, n);
-      if (n < 16) break;
-    }
+      const auto* ours = std::find(std::begin(dds_topics), std::end(dds_topics), topic);
+      if (ours == std::end(dds_topics) || !reported_writers.insert(writer).second) return;
+      warnings.push_back("ROS 2: another DDS writer (" + writer + ", type " + type + ") also publishes " + topic + " on domain " +
+                         std::to_string(domain_id) + ": subscribers receive both; is a second midhmi running with this namespace?");
+    });
   }
 
   void check_robot_pose_writer(const dds_builtintopic_endpoint_t& e, const std::string& type, const std::string& writer) {
