@@ -4,7 +4,6 @@
 // (frame_sync.hpp), then puts each stream id's frames back in sequence
 // order with a small reorder window, dropping duplicates and counting
 // losses (reorder_window.hpp).
-#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "midhmi/drivers/armband_stream.hpp"
+#include "midhmi/drivers/callable_feeds.hpp"
 #include "midhmi/drivers/frame_sync.hpp"
 #include "midhmi/drivers/reorder_window.hpp"
 
@@ -39,7 +39,7 @@ struct DecoderCounters : FrameCounters, ReorderCounters {
 /// in arrival order. A stream's window (reorder_window frames of the
 /// largest size) is allocated when its first frame arrives; nothing is
 /// allocated after that.
-class Decoder {
+class Decoder : public CallableFeeds<Decoder, FrameView> {
  public:
   /// Receives each good frame, per stream in sequence order.
   class Sink {
@@ -61,19 +61,9 @@ class Decoder {
   void feed(std::span<const std::uint8_t> bytes, Sink& sink);
   /// The end of the stream: resolves the byte buffer and flushes every window.
   void finish(Sink& sink);
-
-  /// As feed(bytes, Sink&), with a callable.
-  template <std::invocable<const FrameView&> OnFrame>
-  void feed(std::span<const std::uint8_t> bytes, OnFrame&& on_frame) {
-    Adapter<OnFrame> a{on_frame};
-    feed(bytes, static_cast<Sink&>(a));
-  }
-  /// As finish(Sink&), with a callable.
-  template <std::invocable<const FrameView&> OnFrame>
-  void finish(OnFrame&& on_frame) {
-    Adapter<OnFrame> a{on_frame};
-    finish(static_cast<Sink&>(a));
-  }
+  // feed(bytes, f) and finish(f) with a callable f, from CallableFeeds.
+  using CallableFeeds<Decoder, FrameView>::feed;
+  using CallableFeeds<Decoder, FrameView>::finish;
 
   DecoderCounters counters() const noexcept;  ///< totals over every stream since construction
   /// The reorder counters of one stream id (zero for an id not seen).
@@ -95,6 +85,7 @@ class Decoder {
   };
 
  private:
+  friend CallableFeeds<Decoder, FrameView>;
   template <class F>
   struct Adapter : Sink {
     explicit Adapter(F& f) : f_(f) {}

@@ -39,6 +39,7 @@
 
 #include "midhmi/core/link_key.hpp"
 #include "midhmi/drivers/auth_frame.hpp"
+#include "midhmi/drivers/callable_feeds.hpp"
 
 namespace midhmi::drivers::auth {
 
@@ -79,7 +80,7 @@ struct VerifiedFrame {
 };
 
 /// The receiving side of an authenticated link: hands on the payload of every frame that verifies.
-class Verifier {
+class Verifier : public CallableFeeds<Verifier, VerifiedFrame> {
  public:
   /// Receives the payload of each verified frame.
   class Sink {
@@ -106,19 +107,10 @@ class Verifier {
   void finish(Sink& sink);
   /// One datagram: one frame, no more, no less.
   void feed_datagram(std::span<const std::uint8_t> datagram, Sink& sink);
+  // feed(bytes, f) and finish(f) with a callable f, from CallableFeeds.
+  using CallableFeeds<Verifier, VerifiedFrame>::feed;
+  using CallableFeeds<Verifier, VerifiedFrame>::finish;
 
-  /// As feed(bytes, Sink&), with a callable.
-  template <std::invocable<const VerifiedFrame&> OnPayload>
-  void feed(std::span<const std::uint8_t> bytes, OnPayload&& on_payload) {
-    Adapter<OnPayload> a{on_payload};
-    feed(bytes, static_cast<Sink&>(a));
-  }
-  /// As finish(Sink&), with a callable.
-  template <std::invocable<const VerifiedFrame&> OnPayload>
-  void finish(OnPayload&& on_payload) {
-    Adapter<OnPayload> a{on_payload};
-    finish(static_cast<Sink&>(a));
-  }
   /// As feed_datagram(datagram, Sink&), with a callable.
   template <std::invocable<const VerifiedFrame&> OnPayload>
   void feed_datagram(std::span<const std::uint8_t> datagram, OnPayload&& on_payload) {
@@ -135,6 +127,7 @@ class Verifier {
   std::uint64_t highest_counter() const noexcept;  ///< meaningful once started()
 
  private:
+  friend CallableFeeds<Verifier, VerifiedFrame>;
   template <class F>
   struct Adapter : Sink {
     explicit Adapter(F& f) : f_(f) {}

@@ -8,7 +8,6 @@
 // payload byte. This header has the frame and command encoders, the data
 // frame codec and the streaming Parser; lpbus_config.hpp has the
 // configuration register and the payload layout.
-#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "midhmi/drivers/frame_sync.hpp"
+#include "midhmi/drivers/callable_feeds.hpp"
 #include "midhmi/drivers/lpbus_config.hpp"
 
 namespace midhmi::drivers::lpbus {
@@ -109,7 +109,7 @@ struct ParserCounters : FrameCounters {
 /// Lost frames: between consecutive decoded samples the timestamp should
 /// advance by 400 / stream_hz ticks; a gap of g ticks counts
 /// round(g / step) - 1 lost frames. No allocation after construction.
-class Parser {
+class Parser : public CallableFeeds<Parser, Sample> {
  public:
   /// Receives good frames and decoded samples.
   class Sink {
@@ -126,19 +126,9 @@ class Parser {
   void feed(std::span<const std::uint8_t> bytes, Sink& sink);
   /// The end of the stream (frames cut off by it are counted bad).
   void finish(Sink& sink);
-
-  /// With a callable for samples only.
-  template <std::invocable<const Sample&> OnSample>
-  void feed(std::span<const std::uint8_t> bytes, OnSample&& on_sample) {
-    Adapter<OnSample> a{on_sample};
-    feed(bytes, static_cast<Sink&>(a));
-  }
-  /// As finish(Sink&), with a callable for samples only.
-  template <std::invocable<const Sample&> OnSample>
-  void finish(OnSample&& on_sample) {
-    Adapter<OnSample> a{on_sample};
-    finish(static_cast<Sink&>(a));
-  }
+  // feed(bytes, f) and finish(f) with a callable f, from CallableFeeds.
+  using CallableFeeds<Parser, Sample>::feed;
+  using CallableFeeds<Parser, Sample>::finish;
 
   ParserCounters counters() const noexcept;  ///< since construction
   /// The data layout in use; none until given or a GET_CONFIG reply arrives.
@@ -162,6 +152,7 @@ class Parser {
   };
 
  private:
+  friend CallableFeeds<Parser, Sample>;
   template <class F>
   struct Adapter : Sink {
     explicit Adapter(F& f) : f_(f) {}
