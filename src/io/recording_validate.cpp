@@ -186,6 +186,14 @@ void validate(const StreamCheck& c, const TruthStream& s) {
                    (have.empty() ? std::string("the file has no streams") : "the file has " + have) + ")");
 }
 
+// Stream `name` of `r`, which `s` is; InputError naming the file's streams when it is absent.
+template <class Stream>
+const Stream& present(const std::optional<Stream>& s, const Recording& r, std::string_view name,
+                      const std::filesystem::path& source) {
+  if (!s) missing(r, name, source);
+  return *s;
+}
+
 }  // namespace
 
 void validate_recording(const Recording& r, const std::filesystem::path& source) {
@@ -212,36 +220,29 @@ std::vector<std::string> streams_in(const Recording& r) {
 }
 
 const EmgStream& require_emg(const Recording& r, const std::filesystem::path& source) {
-  if (!r.emg) missing(r, "emg", source);
-  return *r.emg;
+  return present(r.emg, r, "emg", source);
 }
 
 const ImuStream& require_imu(const Recording& r, std::string_view name, const std::filesystem::path& source) {
   if (name != "imu_hand" && name != "imu_forearm")
     throw ConfigError(std::string("unknown IMU stream '").append(name) + "' (expected 'imu_hand' or 'imu_forearm')");
-  const auto& s = name == "imu_hand" ? r.imu_hand : r.imu_forearm;
-  if (!s) missing(r, name, source);
-  return *s;
+  return present(name == "imu_hand" ? r.imu_hand : r.imu_forearm, r, name, source);
 }
 
 const ForceStream& require_force(const Recording& r, const std::filesystem::path& source) {
-  if (!r.force) missing(r, "force", source);
-  return *r.force;
+  return present(r.force, r, "force", source);
 }
 
 const MocapStream& require_mocap(const Recording& r, const std::filesystem::path& source) {
-  if (!r.mocap) missing(r, "mocap", source);
-  return *r.mocap;
+  return present(r.mocap, r, "mocap", source);
 }
 
 const LabelStream& require_labels(const Recording& r, const std::filesystem::path& source) {
-  if (!r.labels) missing(r, "labels", source);
-  return *r.labels;
+  return present(r.labels, r, "labels", source);
 }
 
 const TruthStream& require_truth(const Recording& r, const std::filesystem::path& source) {
-  if (!r.truth) missing(r, "truth", source);
-  return *r.truth;
+  return present(r.truth, r, "truth", source);
 }
 
 }  // namespace midhmi::io
