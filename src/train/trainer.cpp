@@ -109,6 +109,35 @@ void report(const Progress& progress, EpochReport r, double epoch_s, int epochs_
   progress(r);
 }
 
+// What one epoch measured: the training loss and metric, the validation
+// metric, and the items (training and validation) it went through.
+struct EpochScores {
+  double loss, train_metric, val_metric, items;
+};
+
+// The epochs of every network's training: each sets the learning rate and
+// runs `run_epoch()` (a shuffled pass over the training data, then the
+// validation), keeps the state of the best validation metric so far,
+// reports, and stops early; at the end the best state is restored.
+template <class RunEpoch>
+void run_epochs(const std::string& network, const char* metric, const OptimiserOptions& o, Optimiser& opt,
+                const StateDict<float>& state, NetworkReport& rep, const Progress& progress, RunEpoch&& run_epoch) {
+  Snapshot best;
+  EarlyStop stop{o.patience};
+  for (int epoch = 0; epoch < o.epochs; ++epoch) {
+    const auto t_epoch = Clock::now();
+    opt.start_epoch(epoch);
+    const EpochScores r = run_epoch();
+    const bool improved = select_best(rep, best, state, epoch, r.val_metric);
+    const double s = seconds_since(t_epoch);
+    report(progress,
+           {network, epoch + 1, o.epochs, r.loss, r.train_metric, r.val_metric, metric, r.items / s, 0, improved}, s,
+           o.epochs - epoch - 1);
+    if (stop.update(improved)) break;
+  }
+  if (!best.empty()) best.restore(state);
+}
+
 // The running statistics that eval mode uses, recomputed with the current
 // weights as the plain average over training batches (PyTorch:
 // reset_running_stats() and momentum=None, as torch.optim.swa_utils.update_bn
@@ -197,16 +226,12 @@ NetworkReport train_adf(AdfNetTrain<float>& net, const Dataset& d, const AdfTrai
   Augmenter augment(o.augment, seed, d.rate_hz);
   if (o.augment.electrode_shift > 0)
     for (const auto& s : d.train) ring_layout(s.layout, s.aligned->channels(), s.source);  // refused before any epoch
-  Snapshot best;
   NetworkReport rep;
   rep.train_items = long(train.size());
   rep.val_items = long(val.size());
-  EarlyStop stop{o.optimiser.patience};
   nn::Mat<float> emg, quat;
   std::vector<int> targets;
-  for (int epoch = 0; epoch < o.optimiser.epochs; ++epoch) {
-    const auto t_epoch = Clock::now();
-    opt.start_epoch(epoch);
+  run_epochs("adf", "CA", o.optimiser, opt, state, rep, progress, [&] {
     net.set_training(true);
     shuffle(train, rng);
     double loss_sum = 0;
@@ -237,15 +262,9 @@ NetworkReport train_adf(AdfNetTrain<float>& net, const Dataset& d, const AdfTrai
       });
     }
     const double val_ca = accuracy(val, predict_adf(net, val, d.samples));
-    const bool improved = select_best(rep, best, state, epoch, val_ca);
-    const double s = seconds_since(t_epoch);
-    report(progress,
-           {"adf", epoch + 1, o.optimiser.epochs, loss_sum / double(train.size()), double(right) / double(train.size()), val_ca,
-            "CA", double(train.size() + val.size()) / s, 0, improved},
-           s, o.optimiser.epochs - epoch - 1);
-    if (stop.update(improved)) break;
-  }
-  if (!best.empty()) best.restore(state);
+    return EpochScores{loss_sum / double(train.size()), double(right) / double(train.size()), val_ca,
+                       double(train.size() + val.size())};
+  });
   net.set_features_frozen(false);
   net.set_training(false);
   rep.seconds = seconds_since(t_start);
@@ -348,15 +367,11 @@ NetworkReport train_mcf(McfNetTrain<float>& net, const Dataset& d, int gesture, 
   Optimiser opt(state, o.optimiser,
                 [&](const std::string& n) { return McfNetTrain<float>::is_feature_tensor(n) ? o.feature_lr_scale : 1.0; });
   Rng rng(seed);
-  Snapshot best;
   NetworkReport rep;
   rep.train_items = n;
-  EarlyStop stop{o.optimiser.patience};
   nn::Mat<float> emg, quat;
   std::vector<double> est, tgt;
-  for (int epoch = 0; epoch < o.optimiser.epochs; ++epoch) {
-    const auto t_epoch = Clock::now();
-    opt.start_epoch(epoch);
+  run_epochs(name, "R2", o.optimiser, opt, state, rep, progress, [&] {
     net.set_training(true);
     shuffle(train, rng);
     double loss_sum = 0;
@@ -396,16 +411,10 @@ NetworkReport train_mcf(McfNetTrain<float>& net, const Dataset& d, int gesture, 
     }
     predict_mcf(net, val, d.samples, est, tgt);
     const double val_r2 = r2_of(tgt, est);
-    const bool improved = select_best(rep, best, state, epoch, val_r2);
-    const double s = seconds_since(t_epoch);
-    report(progress,
-           {name, epoch + 1, o.optimiser.epochs, loss_sum / double(std::max(1L, windows_seen)), r2_of(train_tgt, train_est), val_r2,
-            "R2", double(windows_seen + long(est.size())) / s, 0, improved},
-           s, o.optimiser.epochs - epoch - 1);
-    if (stop.update(improved)) break;
-  }
+    return EpochScores{loss_sum / double(std::max(1L, windows_seen)), r2_of(train_tgt, train_est), val_r2,
+                       double(windows_seen + long(est.size()))};
+  });
   rep.val_items = long(est.size());
-  if (!best.empty()) best.restore(state);
   net.set_features_frozen(false);
   net.set_training(false);
   rep.seconds = seconds_since(t_start);
@@ -513,16 +522,12 @@ NetworkReport train_mlp(StationarityMlpTrain<float>& net, const StationaritySamp
   std::vector<Eigen::Index> order(std::size_t(train.x.cols()));
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = Eigen::Index(i);
   const StationaritySamples& val = validation ? *validation : train;
-  Snapshot best;
   NetworkReport rep;
   rep.train_items = long(train.y.size());
   rep.val_items = long(val.y.size());
-  EarlyStop stop{o.optimiser.patience};
   nn::Mat<float> x;
   std::vector<int> targets;
-  for (int epoch = 0; epoch < o.optimiser.epochs; ++epoch) {
-    const auto t_epoch = Clock::now();
-    opt.start_epoch(epoch);
+  run_epochs("zupt", "CA", o.optimiser, opt, state, rep, progress, [&] {
     shuffle(order, rng);
     double loss_sum = 0;
     long right = 0;
@@ -544,15 +549,9 @@ NetworkReport train_mlp(StationarityMlpTrain<float>& net, const StationaritySamp
       opt.step();
     }
     const double val_ca = mlp_accuracy(net, val);
-    const bool improved = select_best(rep, best, state, epoch, val_ca);
-    const double s = seconds_since(t_epoch);
-    report(progress,
-           {"zupt", epoch + 1, o.optimiser.epochs, loss_sum / double(order.size()), double(right) / double(order.size()), val_ca,
-            "CA", double(order.size() + val.y.size()) / s, 0, improved},
-           s, o.optimiser.epochs - epoch - 1);
-    if (stop.update(improved)) break;
-  }
-  if (!best.empty()) best.restore(state);
+    return EpochScores{loss_sum / double(order.size()), double(right) / double(order.size()), val_ca,
+                       double(order.size() + val.y.size())};
+  });
   rep.seconds = seconds_since(t_start);
   return rep;
 }
