@@ -147,6 +147,14 @@ struct RecordingWriter::Impl {
     return s;
   }
 
+  // Declares a sampled stream that `call` adds: it may still be declared, and
+  // its rate is valid.
+  Stream& declare_sampled(std::string_view call, std::string_view name, double rate_hz, std::size_t widest_row_bytes) {
+    declarable(call, name);
+    checks::rate(source(), name, rate_hz);
+    return new_sampled_stream(std::string(name), rate_hz, widest_row_bytes);
+  }
+
   // Adds an extendible [0] or [0, width] dataset to a stream.
   Column& add_column(Stream& s, const std::string& name, std::size_t width, bool matrix, hid_t file_type,
                      hid_t mem_type, std::size_t elem, const void* fill) {
@@ -340,9 +348,7 @@ void RecordingWriter::declare_imu(std::string_view name, double rate_hz, Gravity
   if (name != "imu_hand" && name != "imu_forearm")
     w.misuse(std::string("declare_imu: unknown IMU stream '").append(name) +
              "' (expected 'imu_hand' or 'imu_forearm')");
-  w.declarable("declare_imu", name);
-  checks::rate(w.source(), name, rate_hz);
-  Stream& s = w.new_sampled_stream(std::string(name), rate_hz, 4 * sizeof(double));
+  Stream& s = w.declare_sampled("declare_imu", name, rate_hz, 4 * sizeof(double));
   if (acc) {
     Column& c = w.add_f64(s, "acc", 3, true);
     h5::write_attr(c.ds.get(), c.path, "gravity", to_string(gravity), w.where);
@@ -355,9 +361,7 @@ void RecordingWriter::declare_imu(std::string_view name, double rate_hz, Gravity
 void RecordingWriter::declare_force(double rate_hz) {
   const h5::QuietErrors quiet;
   Impl& w = *impl_;
-  w.declarable("declare_force", "force");
-  checks::rate(w.source(), "force", rate_hz);
-  Stream& s = w.new_sampled_stream("force", rate_hz, sizeof(double));
+  Stream& s = w.declare_sampled("declare_force", "force", rate_hz, sizeof(double));
   w.add_f64(s, "value", 1, false);
   w.add_f64(s, "t", 1, false);
 }
@@ -365,9 +369,7 @@ void RecordingWriter::declare_force(double rate_hz) {
 void RecordingWriter::declare_mocap(double rate_hz) {
   const h5::QuietErrors quiet;
   Impl& w = *impl_;
-  w.declarable("declare_mocap", "mocap");
-  checks::rate(w.source(), "mocap", rate_hz);
-  Stream& s = w.new_sampled_stream("mocap", rate_hz, 4 * sizeof(double));
+  Stream& s = w.declare_sampled("declare_mocap", "mocap", rate_hz, 4 * sizeof(double));
   w.add_f64(s, "position", 3, true);
   w.add_f64(s, "quat", 4, true);
   w.add_f64(s, "t", 1, false);
