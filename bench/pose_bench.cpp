@@ -57,11 +57,10 @@ BENCHMARK_CAPTURE(BM_SoftZuptWithDetector, ared, "ared");
 BENCHMARK_CAPTURE(BM_SoftZuptWithDetector, mav, "mav");
 BENCHMARK_CAPTURE(BM_SoftZuptWithDetector, labels, "labels");
 
-void BM_HandPoseEstimator(benchmark::State& state, const char* detector) {
+// The whole estimator at 400 Hz, fed the simulated samples over and over
+// with the clock running on.
+void run_estimator(benchmark::State& state, const PoseConfig& c) {
   const auto data = samples();
-  PoseConfig c;
-  c.detector.kind = parse_detector_kind(detector);
-  c.options.attitude = AttitudeSource::filter;
   auto est = make_hand_pose_estimator(c, 400);
   std::size_t k = 0;
   double t0 = 0;
@@ -77,6 +76,13 @@ void BM_HandPoseEstimator(benchmark::State& state, const char* detector) {
   state.SetItemsProcessed(state.iterations());
   state.counters["ns/sample"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
+
+void BM_HandPoseEstimator(benchmark::State& state, const char* detector) {
+  PoseConfig c;
+  c.detector.kind = parse_detector_kind(detector);
+  c.options.attitude = AttitudeSource::filter;
+  run_estimator(state, c);
+}
 BENCHMARK_CAPTURE(BM_HandPoseEstimator, filter_shoe_softzupt, "shoe");
 
 }  // namespace
@@ -84,26 +90,12 @@ BENCHMARK_CAPTURE(BM_HandPoseEstimator, filter_shoe_softzupt, "shoe");
 namespace {
 
 void BM_ZuptEkf(benchmark::State& state, const char* detector, bool biases) {
-  const auto data = samples();
   PoseConfig c;
   c.detector.kind = parse_detector_kind(detector);
   c.estimator.kind = EstimatorKind::ekf;
   c.estimator.ekf.estimate_biases = biases;
   c.options.attitude = AttitudeSource::filter;
-  auto est = make_hand_pose_estimator(c, 400);
-  std::size_t k = 0;
-  double t0 = 0;
-  for (auto _ : state) {
-    ImuSample s = data[k];
-    s.t += t0;
-    benchmark::DoNotOptimize(est.update(s));
-    if (++k == data.size()) {
-      k = 0;
-      t0 += data.back().t + 1.0 / 400.0;
-    }
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["ns/sample"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  run_estimator(state, c);
 }
 BENCHMARK_CAPTURE(BM_ZuptEkf, filter_shoe_15_states, "shoe", true);
 BENCHMARK_CAPTURE(BM_ZuptEkf, filter_shoe_9_states, "shoe", false);
