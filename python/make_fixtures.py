@@ -202,69 +202,61 @@ def raw_emg(lo, hi, shape):
 
 # ---------------------------------------------------------------- layers
 
+def one_input_layer(w, name, make, x_shape, info):
+    """A layer fixture of one input x and one output y: the layer that
+    ``make()`` builds, with random parameters, and a random x of
+    ``x_shape``, all drawn from the fixture's own seed (the layer is built
+    after seeding: PyTorch's initialisation draws from it too)."""
+    seed(name)
+    m = randomize(make())
+    x = torch.randn(x_shape)
+    w.layer(name, m, lambda m, x: {"y": m(x)}, {"x": x}, info)
+
+
 def conv1d_fixtures(w):
     for cin, cout, k, t in [(4, 8, 3, 15), (8, 4, 4, 15), (68, 68, 5, 150), (64, 64, 5, 150),
                             (4, 4, 5, 1), (8, 8, 7, 15), (68, 68, 4, 1)]:
         name = "conv1d_%d_%d_k%d_T%d" % (cin, cout, k, t)
-        seed(name)
-        m = randomize(nn.Conv1d(cin, cout, k, padding=k // 2))
-        x = torch.randn(2, cin, t)
-        w.layer(name, m, lambda m, x: {"y": m(x)}, {"x": x},
-                OrderedDict([("layer", "conv1d"), ("in_channels", cin), ("out_channels", cout),
-                             ("kernel", k), ("padding", k // 2), ("T", t), ("T_out", t + 2 * (k // 2) - k + 1),
-                             ("N", 2)]))
+        one_input_layer(w, name, lambda: nn.Conv1d(cin, cout, k, padding=k // 2), (2, cin, t),
+                        OrderedDict([("layer", "conv1d"), ("in_channels", cin), ("out_channels", cout),
+                                     ("kernel", k), ("padding", k // 2), ("T", t),
+                                     ("T_out", t + 2 * (k // 2) - k + 1), ("N", 2)]))
 
 
 def batchnorm_fixtures(w):
     for c, t in [(8, 15), (68, 15)]:
         name = "batchnorm1d_%d_T%d" % (c, t)
-        seed(name)
-        m = randomize(nn.BatchNorm1d(c, eps=1e-5, momentum=0.1))
-        x = torch.randn(2, c, t)
-        w.layer(name, m, lambda m, x: {"y": m(x)}, {"x": x},
-                OrderedDict([("layer", "batchnorm1d"), ("channels", c), ("eps", 1e-5), ("T", t), ("N", 2)]))
+        one_input_layer(w, name, lambda: nn.BatchNorm1d(c, eps=1e-5, momentum=0.1), (2, c, t),
+                        OrderedDict([("layer", "batchnorm1d"), ("channels", c), ("eps", 1e-5), ("T", t), ("N", 2)]))
 
 
 def linear_fixtures(w):
     for fin, fout in [(68, 128), (128, 8), (36, 64)]:
         name = "linear_%d_%d" % (fin, fout)
-        seed(name)
-        m = randomize(nn.Linear(fin, fout))
-        x = torch.randn(2, fin)
-        w.layer(name, m, lambda m, x: {"y": m(x)}, {"x": x},
-                OrderedDict([("layer", "linear"), ("in_features", fin), ("out_features", fout), ("N", 2)]))
+        one_input_layer(w, name, lambda: nn.Linear(fin, fout), (2, fin),
+                        OrderedDict([("layer", "linear"), ("in_features", fin), ("out_features", fout), ("N", 2)]))
 
 
 def block_fixtures(w):
     for c, k, t in [(8, 5, 15), (68, 5, 150), (4, 3, 1)]:
         name = "resblock_%d_k%d_T%d" % (c, k, t)
-        seed(name)
-        m = randomize(ResBlock(c, k))
-        x = torch.randn(2, c, t)
-        w.layer(name, m, lambda m, x: {"y": m(x)}, {"x": x},
-                OrderedDict([("layer", "resblock"), ("channels", c), ("kernel", k), ("T", t), ("N", 2)]))
+        one_input_layer(w, name, lambda: ResBlock(c, k), (2, c, t),
+                        OrderedDict([("layer", "resblock"), ("channels", c), ("kernel", k), ("T", t), ("N", 2)]))
     for c, k, b, t in [(8, 5, 2, 15), (64, 5, 2, 150)]:
         name = "fe_%d_k%d_b%d_T%d" % (c, k, b, t)
-        seed(name)
-        m = randomize(FE(c, k, b))
-        x = torch.randn(2, c, t)
-        w.layer(name, m, lambda m, x: {"y": m(x)}, {"x": x},
-                OrderedDict([("layer", "fe"), ("channels", c), ("kernel", k), ("blocks", b), ("T", t), ("N", 2)]))
+        one_input_layer(w, name, lambda: FE(c, k, b), (2, c, t),
+                        OrderedDict([("layer", "fe"), ("channels", c), ("kernel", k), ("blocks", b), ("T", t),
+                                     ("N", 2)]))
     for c, r, t in [(68, 4, 150), (8, 4, 15), (4, 4, 1)]:
         name = "channel_attention_%d_r%d_T%d" % (c, r, t)
-        seed(name)
-        m = randomize(ChannelAttention(c, r))
-        x = torch.randn(2, c, t)
-        w.layer(name, m, lambda m, x: {"y": m(x)}, {"x": x},
-                OrderedDict([("layer", "channel_attention"), ("channels", c), ("reduction", r),
-                             ("hidden", max(1, c // r)), ("T", t), ("N", 2)]))
+        one_input_layer(w, name, lambda: ChannelAttention(c, r), (2, c, t),
+                        OrderedDict([("layer", "channel_attention"), ("channels", c), ("reduction", r),
+                                     ("hidden", max(1, c // r)), ("T", t), ("N", 2)]))
     for kt, c, t in [(7, 8, 15), (7, 64, 150), (3, 4, 1)]:
         name = "temporal_attention_k%d_C%d_T%d" % (kt, c, t)
-        seed(name)
-        m = randomize(TemporalAttention(kt))
-        x = torch.randn(2, c, t)
-        w.layer(name, m, lambda m, x: {"y": m(x)}, {"x": x},
-                OrderedDict([("layer", "temporal_attention"), ("kernel", kt), ("channels", c), ("T", t), ("N", 2)]))
+        one_input_layer(w, name, lambda: TemporalAttention(kt), (2, c, t),
+                        OrderedDict([("layer", "temporal_attention"), ("kernel", kt), ("channels", c), ("T", t),
+                                     ("N", 2)]))
 
 
 def lstm_fixtures(w):
