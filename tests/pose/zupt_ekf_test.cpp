@@ -100,6 +100,16 @@ TEST(ZuptEkf, LevelsFromGravityAndTakesTheYawOfTheAttitudeSource) {
   EXPECT_LT(angular_distance(ekf.state().nav_q_body, truth), 1e-9);
 }
 
+// The filter inside HandPoseEstimator, given the simulator's attitude and
+// its true stationarity labels, so that only the filter is under test.
+PoseConfig ekf_on_true_labels() {
+  PoseConfig c;
+  c.options.attitude = AttitudeSource::imu_quaternion;
+  c.detector.kind = DetectorKind::labels;
+  c.estimator.kind = EstimatorKind::ekf;
+  return c;
+}
+
 struct SimulatedRun {
   V final_error;
   Eigen::Matrix3d final_position_covariance, final_acc_bias_covariance;
@@ -125,10 +135,7 @@ SimulatedRun reaches_with_biases(bool zero_rate_update, unsigned seed) {
   imu.acc_bias = V(0.04, -0.03, 0.05);
   imu.gyro_bias = V(0.004, -0.003, 0.005);
   sim::ImuModel model(imu, seed);
-  PoseConfig c;
-  c.options.attitude = AttitudeSource::imu_quaternion;
-  c.detector.kind = DetectorKind::labels;
-  c.estimator.kind = EstimatorKind::ekf;
+  PoseConfig c = ekf_on_true_labels();
   c.estimator.ekf.zero_rate_update = zero_rate_update;
   auto est = make_hand_pose_estimator(c, 400);
   SimulatedRun out;
@@ -183,10 +190,7 @@ TEST(ZuptEkf, BiasStatesPayOnBiasedSensors) {
     imu.acc_bias = V(0.08, -0.06, 0.05);
     imu.gyro_bias = V(0.006, -0.004, 0.005);
     sim::ImuModel model(imu, seed);
-    PoseConfig c;
-    c.options.attitude = AttitudeSource::imu_quaternion;
-    c.detector.kind = DetectorKind::labels;
-    c.estimator.kind = EstimatorKind::ekf;
+    PoseConfig c = ekf_on_true_labels();
     c.estimator.ekf.estimate_biases = with_bias;
     auto est = make_hand_pose_estimator(c, 400);
     for (int k = 0; k / 400.0 < traj.duration(); ++k) {
