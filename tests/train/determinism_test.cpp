@@ -37,6 +37,15 @@ double max_relative_difference(const std::vector<float>& a, const std::vector<fl
   return worst;
 }
 
+// What each network promises of `run(threads)`: bit-identical across runs at
+// one thread and at two, and within rounding between one thread and two.
+void expect_bit_identical_at_a_given_thread_count(const std::function<std::vector<float>(int)>& run) {
+  const auto one = run(1), two = run(2);
+  EXPECT_EQ(one, run(1));
+  EXPECT_EQ(two, run(2));
+  EXPECT_LT(max_relative_difference(one, two), 1e-4);
+}
+
 models::AdfConfig medium_adf() {
   models::AdfConfig c;
   c.emg_channels = 16;
@@ -88,11 +97,7 @@ TEST(Determinism, SameSeedSameParameters) {
 }
 
 TEST(Determinism, AdfNetBitIdenticalAtAGivenThreadCount) {
-  const auto one = adf_run(1), one_again = adf_run(1);
-  const auto two = adf_run(2), two_again = adf_run(2);
-  EXPECT_EQ(one, one_again);
-  EXPECT_EQ(two, two_again);
-  EXPECT_LT(max_relative_difference(one, two), 1e-4);
+  expect_bit_identical_at_a_given_thread_count(adf_run);
 }
 
 std::vector<float> mcf_run(int threads) {
@@ -111,10 +116,7 @@ std::vector<float> mcf_run(int threads) {
 }
 
 TEST(Determinism, McfNetBitIdenticalAtAGivenThreadCount) {
-  const auto one = mcf_run(1), two = mcf_run(2);
-  EXPECT_EQ(one, mcf_run(1));
-  EXPECT_EQ(two, mcf_run(2));
-  EXPECT_LT(max_relative_difference(one, two), 1e-4);
+  expect_bit_identical_at_a_given_thread_count(mcf_run);
 }
 
 std::vector<float> mlp_run(int threads) {
@@ -131,10 +133,7 @@ std::vector<float> mlp_run(int threads) {
 }
 
 TEST(Determinism, StationarityMlpBitIdenticalAtAGivenThreadCount) {
-  const auto one = mlp_run(1), two = mlp_run(2);
-  EXPECT_EQ(one, mlp_run(1));
-  EXPECT_EQ(two, mlp_run(2));
-  EXPECT_LT(max_relative_difference(one, two), 1e-4);
+  expect_bit_identical_at_a_given_thread_count(mlp_run);
 }
 
 }  // namespace
