@@ -308,14 +308,9 @@ class Injector {
     auth::Signer forger(forger_key, link, content, auth::clock_counter_start() + 1'000'000'000);
     for (int k = 0; k < per_frame; ++k) append(batch_, forger.sign(forged_payload));
     per_frame_ = per_frame;
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    EXPECT_EQ(::bind(listener_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    port_ = bind_loopback(listener_);
+    EXPECT_GT(port_, 0);
     EXPECT_EQ(::listen(listener_, 1), 0);
-    socklen_t len = sizeof a;
-    ::getsockname(listener_, reinterpret_cast<sockaddr*>(&a), &len);
-    port_ = ntohs(a.sin_port);
     thread_ = std::thread([this, serve_port] { run(serve_port); });
   }
   ~Injector() {

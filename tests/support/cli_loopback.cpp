@@ -49,30 +49,12 @@ io::Recording loopback_session(double end_s, double hand_end_s) {
 
 std::string small_model() { return (fixtures_dir() / "model_small.safetensors").string(); }
 
-int free_port() {
-  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(s);
-  return ntohs(a.sin_port);
-}
-
 std::vector<int> free_ports(int n) {
   std::vector<int> sockets, ports;
   for (int k = 0; k < n; ++k) {
     const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
-    socklen_t len = sizeof a;
-    ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &len);
     sockets.push_back(s);
-    ports.push_back(ntohs(a.sin_port));
+    ports.push_back(bind_loopback(s));
   }
   for (int s : sockets) ::close(s);
   return ports;
@@ -97,14 +79,9 @@ std::vector<nlohmann::json> commands_in(const std::string& bytes, const LinkKey*
 }
 
 Collector::Collector() : listener_(::socket(AF_INET, SOCK_STREAM, 0)) {
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  EXPECT_EQ(::bind(listener_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  port_ = bind_loopback(listener_);
+  EXPECT_GT(port_, 0);
   EXPECT_EQ(::listen(listener_, 1), 0);
-  socklen_t len = sizeof a;
-  ::getsockname(listener_, reinterpret_cast<sockaddr*>(&a), &len);
-  port_ = ntohs(a.sin_port);
   thread_ = std::thread([this] {
     pollfd p{listener_, POLLIN, 0};
     if (::poll(&p, 1, 60000) <= 0) return;

@@ -15,6 +15,7 @@
 #include "midhmi/drivers/auth_verifier.hpp"
 #include "midhmi/io/csv.hpp"
 #include "midhmi/io/recording.hpp"
+#include "loopback_port.hpp"
 #include "midhmi_test.hpp"
 
 namespace midhmi::test {
@@ -27,8 +28,6 @@ io::Recording loopback_session(double end_s = 3.0, double hand_end_s = 1e9);
 /// tests/fixtures/model_small.safetensors.
 std::string small_model();
 
-/// A loopback TCP port free now.
-int free_port();
 /// `n` different free loopback TCP ports (each held until all are chosen,
 /// so that the kernel cannot hand out one of them twice).
 std::vector<int> free_ports(int n);

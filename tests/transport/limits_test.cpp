@@ -14,6 +14,7 @@
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/transport/byte_stream.hpp"
+#include "loopback_port.hpp"
 #include "midhmi_test.hpp"
 
 namespace midhmi::transport {
@@ -21,17 +22,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-int free_port(int type = SOCK_STREAM) {
-  const int s = ::socket(AF_INET, type, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(s);
-  return ntohs(a.sin_port);
-}
+using test::free_port;
 
 sockaddr_in address(const char* ip, int port) {
   sockaddr_in a{};
