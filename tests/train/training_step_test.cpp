@@ -108,19 +108,27 @@ void check_after_backward(const Fixture& f, const StateDict<double>& state) {
   }
 }
 
+// The fixture's parameters loaded into `net`, its batch through `net` in
+// training mode, and the class-weighted cross-entropy of the logits (taken
+// in double whatever T is).
+template <class T>
+LossAndGradient adf_cross_entropy(const Fixture& f, AdfNetTrain<T>& net) {
+  read_tensors(f.file(), net.state_dict());
+  net.set_training(true);
+  const auto& es = f.shape("input.emg");
+  const BatchLayout l = net.layout(int(es[0]), int(es[2]));
+  const nn::Mat<T> logits = net.forward(fixture_batch<T>(f, "emg", l), fixture_batch<T>(f, "quat", l), l);
+  const auto w = f.input("class_weight");
+  return cross_entropy(logits.template cast<double>(), targets_of(f),
+                       Eigen::Map<const Eigen::VectorXd>(w.data(), Eigen::Index(w.size())));
+}
+
 class TrainingStep : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(TrainingStep, AdfNetMatchesPyTorch) {
   const Fixture f("train_adf_" + GetParam());
   AdfNetTrain<double> net(models::AdfConfig::from_json(f.midhmi()["networks"]["adf"]), 7);
-  read_tensors(f.file(), net.state_dict());
-  net.set_training(true);
-  const auto& es = f.shape("input.emg");
-  const BatchLayout l = net.layout(int(es[0]), int(es[2]));
-  const nn::Mat<double> logits = net.forward(fixture_batch<double>(f, "emg", l), fixture_batch<double>(f, "quat", l), l);
-  const auto w = f.input("class_weight");
-  const LossAndGradient ce =
-      cross_entropy(logits, targets_of(f), Eigen::Map<const Eigen::VectorXd>(w.data(), Eigen::Index(w.size())));
+  const LossAndGradient ce = adf_cross_entropy(f, net);
   EXPECT_NEAR(ce.loss, f.file().values<double>("expected.loss")[0], 1e-11);
   net.zero_grad();
   net.backward(ce.grad);
@@ -165,14 +173,7 @@ TEST(TrainingStepMlp, StationarityMlpMatchesPyTorch) {
 TEST(TrainingStepFloat, LossesMatchPyTorchFloat32) {
   const Fixture f("train_adf_dual_att");
   AdfNetTrain<float> net(models::AdfConfig::from_json(f.midhmi()["networks"]["adf"]), 7);
-  read_tensors(f.file(), net.state_dict());
-  net.set_training(true);
-  const auto& es = f.shape("input.emg");
-  const BatchLayout l = net.layout(int(es[0]), int(es[2]));
-  const nn::Mat<float> logits = net.forward(fixture_batch<float>(f, "emg", l), fixture_batch<float>(f, "quat", l), l);
-  const auto w = f.input("class_weight");
-  const LossAndGradient ce = cross_entropy(logits.cast<double>(), targets_of(f),
-                                           Eigen::Map<const Eigen::VectorXd>(w.data(), Eigen::Index(w.size())));
+  const LossAndGradient ce = adf_cross_entropy(f, net);
   EXPECT_NEAR(ce.loss, f.file().values<double>("expected.f32.loss")[0], 1e-5);
 }
 
