@@ -24,16 +24,24 @@ class TrainLayerParity : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(TrainLayerParity, Scalars);
 
-// Runs forward(batch of input.x, layout) and compares every output window with expected.y.
-template <class T, class Forward>
-void check_windows(const Fixture& f, int pad, Forward forward) {
+// The fixture's tensors read into `layer` through its state names.
+template <class T, class Layer>
+void read_state(const Fixture& f, Layer& layer) {
+  StateDict<T> s;
+  layer.state("", s);
+  read_tensors(f.file(), s);
+}
+
+// Runs layer.forward(batch of input.x, layout) and compares every output window with expected.y.
+template <class T, class Layer>
+void check_windows(const Fixture& f, int pad, Layer& layer) {
   const auto& xs = f.shape("input.x");  // [N, C, T]
   const auto x = f.input("x");
   const BatchLayout l = BatchLayout::make(int(xs[0]), int(xs[2]), pad);
   Mat<T> b = zero_batch<T>(xs[1], l);
   for (int w = 0; w < l.n; ++w) put_window<T>(b, l, w, Fixture::window<T>(x, w, xs[1], xs[2]));
   const auto& ys = f.template expected_shape<T>("y");
-  const Mat<T> y = forward(b, l);
+  const Mat<T> y = layer.forward(b, l, serial_pool());
   const BatchLayout lo = l.with_length(int(ys[2]));
   const auto want = f.template expected<T>("y");
   for (int w = 0; w < l.n; ++w)
@@ -48,11 +56,8 @@ TYPED_TEST(TrainLayerParity, Conv1dOddAndEvenKernels) {
     const Fixture f(name);
     const auto& ws = f.shape("weight");
     Conv1d<T> conv{int(ws[1]), int(ws[0]), int(ws[2])};
-    StateDict<T> s;
-    conv.state("", s);
-    read_tensors(f.file(), s);
-    check_windows<T>(f, conv.padding(),
-                     [&](const Mat<T>& x, const BatchLayout& l) { return Mat<T>(conv.forward(x, l, serial_pool())); });
+    read_state<T>(f, conv);
+    check_windows<T>(f, conv.padding(), conv);
   }
 }
 
@@ -62,34 +67,25 @@ TYPED_TEST(TrainLayerParity, BatchNormAndBlocksInEvalMode) {
     SCOPED_TRACE(name);
     const Fixture f(name);
     BatchNorm1d<T> bn(int(f.shape("weight")[0]));
-    StateDict<T> s;
-    bn.state("", s);
-    read_tensors(f.file(), s);
+    read_state<T>(f, bn);
     bn.set_training(false);
-    check_windows<T>(f, 0,
-                     [&](const Mat<T>& x, const BatchLayout& l) { return Mat<T>(bn.forward(x, l, serial_pool())); });
+    check_windows<T>(f, 0, bn);
   }
   for (const char* name : {"resblock_8_k5_T15", "resblock_4_k3_T1"}) {
     SCOPED_TRACE(name);
     const Fixture f(name);
     const auto& ws = f.shape("conv1.weight");
     ResBlock<T> block{int(ws[0]), int(ws[2])};
-    StateDict<T> s;
-    block.state("", s);
-    read_tensors(f.file(), s);
+    read_state<T>(f, block);
     block.set_training(false);
-    check_windows<T>(f, block.padding(),
-                     [&](const Mat<T>& x, const BatchLayout& l) { return Mat<T>(block.forward(x, l, serial_pool())); });
+    check_windows<T>(f, block.padding(), block);
   }
   {
     const Fixture f("fe_8_k5_b2_T15");
     FeatureExtractor<T> fe(8, 5, 2);
-    StateDict<T> s;
-    fe.state("", s);
-    read_tensors(f.file(), s);
+    read_state<T>(f, fe);
     fe.set_training(false);
-    check_windows<T>(f, 2,
-                     [&](const Mat<T>& x, const BatchLayout& l) { return Mat<T>(fe.forward(x, l, serial_pool())); });
+    check_windows<T>(f, 2, fe);
   }
 }
 
@@ -99,21 +95,15 @@ TYPED_TEST(TrainLayerParity, AttentionModules) {
     SCOPED_TRACE(name);
     const Fixture f(name);
     ChannelAttention<T> att(int(f.shape("enc.weight")[1]), 4);
-    StateDict<T> s;
-    att.state("", s);
-    read_tensors(f.file(), s);
-    check_windows<T>(f, 0,
-                     [&](const Mat<T>& x, const BatchLayout& l) { return Mat<T>(att.forward(x, l, serial_pool())); });
+    read_state<T>(f, att);
+    check_windows<T>(f, 0, att);
   }
   for (const char* name : {"temporal_attention_k7_C8_T15", "temporal_attention_k3_C4_T1"}) {
     SCOPED_TRACE(name);
     const Fixture f(name);
     TemporalAttention<T> att(int(f.shape("conv.weight")[2]));
-    StateDict<T> s;
-    att.state("", s);
-    read_tensors(f.file(), s);
-    check_windows<T>(f, att.padding(),
-                     [&](const Mat<T>& x, const BatchLayout& l) { return Mat<T>(att.forward(x, l, serial_pool())); });
+    read_state<T>(f, att);
+    check_windows<T>(f, att.padding(), att);
   }
 }
 
@@ -122,9 +112,7 @@ TYPED_TEST(TrainLayerParity, LinearAndLstm) {
   {
     const Fixture f("linear_68_128");
     Linear<T> fc(68, 128);
-    StateDict<T> s;
-    fc.state("", s);
-    read_tensors(f.file(), s);
+    read_state<T>(f, fc);
     const auto n = f.shape("input.x")[0];
     const Mat<T> x = Fixture::window<T>(f.input("x"), 0, n, 68).transpose();
     EXPECT_TRUE(matches_reference<T>(Mat<T>(fc.forward(x, serial_pool()).transpose()), f.template expected<T>("y")));
@@ -135,9 +123,7 @@ TYPED_TEST(TrainLayerParity, LinearAndLstm) {
     const auto& xs = f.shape("input.x");  // [N, L, C]
     const int S = int(xs[0]), L = int(xs[1]), C = int(xs[2]), H = int(f.shape("input.h0")[1]);
     Lstm<T> lstm(C, H);
-    StateDict<T> s;
-    lstm.state("", s);
-    read_tensors(f.file(), s);
+    read_state<T>(f, lstm);
     const Mat<T> x = Fixture::window<T>(f.input("x"), 0, Index(S) * L, C).transpose();  // sequence-major columns
     const Mat<T> h0 = Fixture::window<T>(f.input("h0"), 0, S, H).transpose();
     const Mat<T> c0 = Fixture::window<T>(f.input("c0"), 0, S, H).transpose();
