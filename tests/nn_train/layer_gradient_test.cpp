@@ -84,14 +84,26 @@ TEST(LayerGradients, BatchNormEvalUsesTheRunningStatistics) {
   EXPECT_EQ(bn.num_batches_tracked().value, 0);  // eval never counts
 }
 
+// A Linear layer (parameters from `init_seed`) under the loss sum(r .* fc(x)),
+// with a random input x of `columns` columns and random weights r, drawn from
+// `rng` in that order.
+struct LinearUnderLoss {
+  Linear<double> fc;
+  Matd x, r;
+  LinearUnderLoss(int in, int out, int columns, std::uint64_t init_seed, std::mt19937& rng) : fc(in, out) {
+    Rng init(init_seed);
+    fc.init(init);
+    x = random_matrix(in, columns, rng);
+    r = random_matrix(out, columns, rng);
+  }
+  double loss() { return weighted_sum(fc.forward(x, serial_pool()), r); }
+};
+
 TEST(LayerGradients, Linear) {
   std::mt19937 rng(4);
-  Linear<double> fc(5, 4);
-  Rng init(3);
-  fc.init(init);
-  Matd x = random_matrix(5, 6, rng);
-  const Matd r = random_matrix(4, 6, rng);
-  auto loss = [&] { return weighted_sum(fc.forward(x, serial_pool()), r); };
+  LinearUnderLoss u(5, 4, 6, 3, rng);
+  auto& [fc, x, r] = u;
+  auto loss = [&] { return u.loss(); };
   const auto s = state_of(fc);
   s.zero_grad();
   fc.forward(x, serial_pool());
@@ -194,12 +206,9 @@ using namespace test;
 
 TEST(GradientCheck, RejectsAGradientOffByATenthOfAPercent) {
   std::mt19937 rng(9);
-  Linear<double> fc(4, 3);
-  Rng init(1);
-  fc.init(init);
-  Matd x = random_matrix(4, 5, rng);
-  const Matd r = random_matrix(3, 5, rng);
-  auto loss = [&] { return weighted_sum(fc.forward(x, serial_pool()), r); };
+  LinearUnderLoss u(4, 3, 5, 1, rng);
+  auto& [fc, x, r] = u;
+  auto loss = [&] { return u.loss(); };
   fc.forward(x, serial_pool());
   const Vecd dx = flat(fc.backward(r, serial_pool()));
   const GradientReport good = finite_differences(
