@@ -45,18 +45,11 @@ struct Collect : armband::Decoder::Sink {
   }
 };
 
-struct Result {
-  Collect out;
-  armband::DecoderCounters counters;
-};
+using Result = test::Parsed<Collect, armband::DecoderCounters>;
 
 Result decode(const Bytes& s, std::size_t chunk = 0, armband::DecoderOptions o = {}) {
   armband::Decoder d(o);
-  Result r;
-  test::feed_chunked(s, chunk, [&](std::span<const std::uint8_t> c) { d.feed(c, r.out); });
-  d.finish(r.out);
-  r.counters = d.counters();
-  return r;
+  return test::parse_whole<Collect>(d, s, chunk);
 }
 
 TEST(ArmbandDecoder, ResynchronisesWithExactCounters) {

@@ -45,18 +45,11 @@ Bytes good_frame(std::uint32_t ticks, int k, const Config& config = kConfig) {
   }
 }
 
-struct Result {
-  Collect out;
-  lpbus::ParserCounters counters;
-};
+using Result = test::Parsed<Collect, lpbus::ParserCounters>;
 
 Result parse(const Bytes& stream, std::size_t chunk = 0, std::mt19937* rng = nullptr, lpbus::ParserOptions o = {kConfig}) {
   lpbus::Parser p(o);
-  Result r;
-  test::feed_chunked(stream, chunk, [&](std::span<const std::uint8_t> c) { p.feed(c, r.out); }, rng);
-  p.finish(r.out);
-  r.counters = p.counters();
-  return r;
+  return test::parse_whole<Collect>(p, stream, chunk, rng);
 }
 
 TEST(LpbusParser, CleanStream) {

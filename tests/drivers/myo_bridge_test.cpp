@@ -55,18 +55,11 @@ struct Collect : myo::BridgeParser::Sink {
   }
 };
 
-struct Result {
-  Collect out;
-  myo::BridgeCounters counters;
-};
+using Result = test::Parsed<Collect, myo::BridgeCounters>;
 
 Result parse(const Bytes& s, std::size_t chunk = 0) {
   myo::BridgeParser p;
-  Result r;
-  test::feed_chunked(s, chunk, [&](std::span<const std::uint8_t> c) { p.feed(c, r.out); });
-  p.finish(r.out);
-  r.counters = p.counters();
-  return r;
+  return test::parse_whole<Collect>(p, s, chunk);
 }
 
 TEST(MyoBridge, DecodesBothKinds) {

@@ -8,6 +8,7 @@
 #include <span>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace midhmi::drivers::test {
@@ -74,6 +75,24 @@ void feed_chunked(std::span<const std::uint8_t> stream, std::size_t n, Feed&& fe
     feed(stream.subspan(i, c));
     i += c;
   }
+}
+
+/// What a streaming parser (feed, finish, counters) made of a whole stream:
+/// the sink its output went to, and its counters at the end.
+template <class Sink, class Counters>
+struct Parsed {
+  Sink out;
+  Counters counters;
+};
+
+/// Feeds `stream` to `parser` in chunks as feed_chunked does, then finishes it.
+template <class Sink, class Parser>
+auto parse_whole(Parser& parser, std::span<const std::uint8_t> stream, std::size_t n, std::mt19937* rng = nullptr) {
+  Parsed<Sink, std::decay_t<decltype(parser.counters())>> r;
+  feed_chunked(stream, n, [&](std::span<const std::uint8_t> c) { parser.feed(c, r.out); }, rng);
+  parser.finish(r.out);
+  r.counters = parser.counters();
+  return r;
 }
 
 }  // namespace midhmi::drivers::test
