@@ -49,32 +49,30 @@ TestParticipant::~TestParticipant() {
 }
 
 namespace {
-dds_qos_t* reliable_keep_all() {
+using CreateEndpoint = dds_entity_t (*)(dds_entity_t, dds_entity_t, const dds_qos_t*, const dds_listener_t*);
+
+// A reliable keep-all reader or writer (`create`: dds_create_reader or
+// dds_create_writer) of `participant` on a new topic of `type`.
+dds_entity_t reliable_keep_all(dds_entity_t participant, const dds_topic_descriptor_t& type, const std::string& topic,
+                               CreateEndpoint create) {
+  const dds_entity_t t = dds_create_topic(participant, &type, topic.c_str(), nullptr, nullptr);
+  EXPECT_GT(t, 0) << topic << ": " << dds_strretcode(t);
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-  return q;
+  const dds_entity_t e = create(participant, t, q, nullptr);
+  dds_delete_qos(q);
+  EXPECT_GT(e, 0) << topic << ": " << dds_strretcode(e);
+  return e;
 }
 }  // namespace
 
 dds_entity_t TestParticipant::reader(const dds_topic_descriptor_t& type, const std::string& topic) {
-  const dds_entity_t t = dds_create_topic(participant_, &type, topic.c_str(), nullptr, nullptr);
-  EXPECT_GT(t, 0) << topic << ": " << dds_strretcode(t);
-  dds_qos_t* q = reliable_keep_all();
-  const dds_entity_t r = dds_create_reader(participant_, t, q, nullptr);
-  dds_delete_qos(q);
-  EXPECT_GT(r, 0) << topic << ": " << dds_strretcode(r);
-  return r;
+  return reliable_keep_all(participant_, type, topic, dds_create_reader);
 }
 
 dds_entity_t TestParticipant::writer(const dds_topic_descriptor_t& type, const std::string& topic) {
-  const dds_entity_t t = dds_create_topic(participant_, &type, topic.c_str(), nullptr, nullptr);
-  EXPECT_GT(t, 0) << topic << ": " << dds_strretcode(t);
-  dds_qos_t* q = reliable_keep_all();
-  const dds_entity_t w = dds_create_writer(participant_, t, q, nullptr);
-  dds_delete_qos(q);
-  EXPECT_GT(w, 0) << topic << ": " << dds_strretcode(w);
-  return w;
+  return reliable_keep_all(participant_, type, topic, dds_create_writer);
 }
 
 std::vector<std::vector<std::uint8_t>> take_serialized(dds_entity_t reader) {
