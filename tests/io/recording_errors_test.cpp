@@ -82,6 +82,13 @@ class RecordingErrors : public ::testing::Test {
     ASSERT_GE(H5Fclose(file), 0);
   }
 
+  // The reader's error once `f` has broken a freshly written valid file.
+  std::string error_after(const std::function<void(hid_t)>& f) {
+    SetUp();
+    edit(f);
+    return error();
+  }
+
   std::string error() {
     try {
       read_recording(path);
@@ -167,8 +174,8 @@ TEST_F(RecordingErrors, FormatAndVersion) {
 }
 
 TEST_F(RecordingErrors, StreamWithoutTimestampsOrRate) {
-  edit([](hid_t f) { H5Ldelete(f, "/imu_hand/t", H5P_DEFAULT); });
-  EXPECT_EQ(error(), src + ": stream 'imu_hand': missing dataset 't'");
+  EXPECT_EQ(error_after([](hid_t f) { H5Ldelete(f, "/imu_hand/t", H5P_DEFAULT); }),
+            src + ": stream 'imu_hand': missing dataset 't'");
   SetUp();
   edit([](hid_t f) { H5Adelete_by_name(f, "/emg", "rate_hz", H5P_DEFAULT); });
   EXPECT_EQ(error(), src + ": stream 'emg': missing attribute 'rate_hz'");
@@ -185,25 +192,23 @@ TEST_F(RecordingErrors, StreamWithoutTimestampsOrRate) {
 }
 
 TEST_F(RecordingErrors, NotAGroupOrNotADataset) {
-  edit([](hid_t f) {
-    H5Ldelete(f, "/force", H5P_DEFAULT);
-    replace(f, "/force", H5T_IEEE_F64LE, {3}, {1, 2, 3});
-  });
-  EXPECT_EQ(error(), src + ": '/force' is not a group");
-  SetUp();
-  edit([](hid_t f) {
-    H5Ldelete(f, "/mocap/t", H5P_DEFAULT);
-    H5Gclose(H5Gcreate2(f, "/mocap/t", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-  });
-  EXPECT_EQ(error(), src + ": stream 'mocap': 't' is not a dataset");
+  EXPECT_EQ(error_after([](hid_t f) {
+              H5Ldelete(f, "/force", H5P_DEFAULT);
+              replace(f, "/force", H5T_IEEE_F64LE, {3}, {1, 2, 3});
+            }),
+            src + ": '/force' is not a group");
+  EXPECT_EQ(error_after([](hid_t f) {
+              H5Ldelete(f, "/mocap/t", H5P_DEFAULT);
+              H5Gclose(H5Gcreate2(f, "/mocap/t", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+            }),
+            src + ": stream 'mocap': 't' is not a dataset");
 }
 
 TEST_F(RecordingErrors, WrongDtypes) {
-  edit([](hid_t f) { replace(f, "/emg/data", H5T_IEEE_F64LE, {20, 4}, std::vector<double>(80, 1.0)); });
-  EXPECT_EQ(error(), src + ": stream 'emg': dataset 'data' has dtype float64, expected float32");
-  SetUp();
-  edit([](hid_t f) { replace(f, "/force/t", H5T_STD_I64LE, {10}, ramp(10, 1.0)); });
-  EXPECT_EQ(error(), src + ": stream 'force': dataset 't' has dtype int64, expected float64");
+  EXPECT_EQ(error_after([](hid_t f) { replace(f, "/emg/data", H5T_IEEE_F64LE, {20, 4}, std::vector<double>(80, 1.0)); }),
+            src + ": stream 'emg': dataset 'data' has dtype float64, expected float32");
+  EXPECT_EQ(error_after([](hid_t f) { replace(f, "/force/t", H5T_STD_I64LE, {10}, ramp(10, 1.0)); }),
+            src + ": stream 'force': dataset 't' has dtype int64, expected float64");
   SetUp();
   edit([](hid_t f) { replace(f, "/labels/gesture", H5T_IEEE_F32LE, {3}, {0, 1, 2}); });
   EXPECT_EQ(error(), src + ": stream 'labels': dataset 'gesture' has dtype float32, expected an integer type");
@@ -213,65 +218,59 @@ TEST_F(RecordingErrors, WrongDtypes) {
 }
 
 TEST_F(RecordingErrors, WrongShapes) {
-  edit([](hid_t f) { replace(f, "/emg/data", H5T_IEEE_F32LE, {20}, std::vector<double>(20, 1.0)); });
-  EXPECT_EQ(error(), src + ": stream 'emg': dataset 'data' has shape [20], expected [N, C]");
-  SetUp();
-  edit([](hid_t f) { replace(f, "/imu_hand/acc", H5T_IEEE_F64LE, {200, 4}, std::vector<double>(800, 0.0)); });
-  EXPECT_EQ(error(), src + ": stream 'imu_hand': dataset 'acc' has shape [200, 4], expected [N, 3]");
-  SetUp();
-  edit([](hid_t f) { replace(f, "/imu_hand/quat", H5T_IEEE_F64LE, {200, 3}, std::vector<double>(600, 0.0)); });
-  EXPECT_EQ(error(), src + ": stream 'imu_hand': dataset 'quat' has shape [200, 3], expected [N, 4]");
-  SetUp();
-  edit([](hid_t f) { replace(f, "/force/t", H5T_IEEE_F64LE, {10, 1}, ramp(10, 0.1)); });
-  EXPECT_EQ(error(), src + ": stream 'force': dataset 't' has shape [10, 1], expected [N]");
-  SetUp();
-  edit([](hid_t f) { replace(f, "/truth/series/x", H5T_IEEE_F64LE, {5}, ramp(5, 1.0)); });
-  EXPECT_EQ(error(), src + ": stream 'truth': dataset 'series/x' has shape [5], expected [N, C]");
-  SetUp();
-  edit([](hid_t f) { replace(f, "/truth/constants/g", H5T_IEEE_F64LE, {1, 1}, {9.8}); });
-  EXPECT_EQ(error(), src + ": stream 'truth': dataset 'constants/g' has shape [1, 1], expected [N]");
+  EXPECT_EQ(error_after([](hid_t f) { replace(f, "/emg/data", H5T_IEEE_F32LE, {20}, std::vector<double>(20, 1.0)); }),
+            src + ": stream 'emg': dataset 'data' has shape [20], expected [N, C]");
+  EXPECT_EQ(error_after([](hid_t f) {
+              replace(f, "/imu_hand/acc", H5T_IEEE_F64LE, {200, 4}, std::vector<double>(800, 0.0));
+            }),
+            src + ": stream 'imu_hand': dataset 'acc' has shape [200, 4], expected [N, 3]");
+  EXPECT_EQ(error_after([](hid_t f) {
+              replace(f, "/imu_hand/quat", H5T_IEEE_F64LE, {200, 3}, std::vector<double>(600, 0.0));
+            }),
+            src + ": stream 'imu_hand': dataset 'quat' has shape [200, 3], expected [N, 4]");
+  EXPECT_EQ(error_after([](hid_t f) { replace(f, "/force/t", H5T_IEEE_F64LE, {10, 1}, ramp(10, 0.1)); }),
+            src + ": stream 'force': dataset 't' has shape [10, 1], expected [N]");
+  EXPECT_EQ(error_after([](hid_t f) { replace(f, "/truth/series/x", H5T_IEEE_F64LE, {5}, ramp(5, 1.0)); }),
+            src + ": stream 'truth': dataset 'series/x' has shape [5], expected [N, C]");
+  EXPECT_EQ(error_after([](hid_t f) { replace(f, "/truth/constants/g", H5T_IEEE_F64LE, {1, 1}, {9.8}); }),
+            src + ": stream 'truth': dataset 'constants/g' has shape [1, 1], expected [N]");
 }
 
 TEST_F(RecordingErrors, LengthMismatchBetweenTimestampsAndData) {
-  edit([](hid_t f) { replace(f, "/force/value", H5T_IEEE_F64LE, {9}, ramp(9, 1.0)); });
-  EXPECT_EQ(error(), src + ": stream 'force': 'value' has 9 rows but 't' has 10");
-  SetUp();
-  edit([](hid_t f) { replace(f, "/imu_hand/gyro", H5T_IEEE_F64LE, {201, 3}, std::vector<double>(603, 0.0)); });
-  EXPECT_EQ(error(), src + ": stream 'imu_hand': 'gyro' has 201 rows but 't' has 200");
-  SetUp();
-  edit([](hid_t f) { replace(f, "/truth/series/world_p_hand", H5T_IEEE_F64LE, {4, 3}, std::vector<double>(12, 0.0)); });
-  EXPECT_EQ(error(), src + ": stream 'truth': 'series/world_p_hand' has 4 rows but 't' has 5");
-  SetUp();
-  edit([](hid_t f) { replace(f, "/labels/t_end", H5T_IEEE_F64LE, {2}, {0.5, 1.0}); });
-  EXPECT_EQ(error(), src + ": stream 'labels': 't_end' has 2 rows but 't_start' has 3");
+  EXPECT_EQ(error_after([](hid_t f) { replace(f, "/force/value", H5T_IEEE_F64LE, {9}, ramp(9, 1.0)); }),
+            src + ": stream 'force': 'value' has 9 rows but 't' has 10");
+  EXPECT_EQ(error_after([](hid_t f) {
+              replace(f, "/imu_hand/gyro", H5T_IEEE_F64LE, {201, 3}, std::vector<double>(603, 0.0));
+            }),
+            src + ": stream 'imu_hand': 'gyro' has 201 rows but 't' has 200");
+  EXPECT_EQ(error_after([](hid_t f) {
+              replace(f, "/truth/series/world_p_hand", H5T_IEEE_F64LE, {4, 3}, std::vector<double>(12, 0.0));
+            }),
+            src + ": stream 'truth': 'series/world_p_hand' has 4 rows but 't' has 5");
+  EXPECT_EQ(error_after([](hid_t f) { replace(f, "/labels/t_end", H5T_IEEE_F64LE, {2}, {0.5, 1.0}); }),
+            src + ": stream 'labels': 't_end' has 2 rows but 't_start' has 3");
 }
 
 TEST_F(RecordingErrors, TimestampsThatDoNotIncrease) {
-  edit([](hid_t f) { poke(f, "/imu_hand/t", {120}, 119 / 400.0); });
-  EXPECT_EQ(error(), src + ": stream 'imu_hand': t[120] = 0.2975 does not increase (t[119] = 0.2975)");
-  SetUp();
-  edit([](hid_t f) { poke(f, "/truth/t", {3}, 0.05); });
-  EXPECT_EQ(error(), src + ": stream 'truth': t[3] = 0.05 does not increase (t[2] = 0.2)");
-  SetUp();
-  edit([](hid_t f) { poke(f, "/emg/t", {7}, std::numeric_limits<double>::infinity()); });
-  EXPECT_EQ(error(), src + ": stream 'emg': t[7] is inf");
+  EXPECT_EQ(error_after([](hid_t f) { poke(f, "/imu_hand/t", {120}, 119 / 400.0); }),
+            src + ": stream 'imu_hand': t[120] = 0.2975 does not increase (t[119] = 0.2975)");
+  EXPECT_EQ(error_after([](hid_t f) { poke(f, "/truth/t", {3}, 0.05); }),
+            src + ": stream 'truth': t[3] = 0.05 does not increase (t[2] = 0.2)");
+  EXPECT_EQ(error_after([](hid_t f) { poke(f, "/emg/t", {7}, std::numeric_limits<double>::infinity()); }),
+            src + ": stream 'emg': t[7] is inf");
 }
 
 TEST_F(RecordingErrors, SamplesThatAreNotFinite) {
-  edit([](hid_t f) { poke(f, "/emg/data", {12, 3}, std::nan("")); });
-  EXPECT_EQ(error(), src + ": stream 'emg': data[12, 3] is nan");
-  SetUp();
-  edit([](hid_t f) { poke(f, "/mocap/position", {5, 1}, -std::numeric_limits<double>::infinity()); });
-  EXPECT_EQ(error(), src + ": stream 'mocap': position[5, 1] is -inf");
-  SetUp();
-  edit([](hid_t f) { poke(f, "/force/value", {4}, std::nan("")); });
-  EXPECT_EQ(error(), src + ": stream 'force': value[4] is nan");
-  SetUp();
-  edit([](hid_t f) { poke(f, "/truth/constants/q_offset", {2}, std::nan("")); });
-  EXPECT_EQ(error(), src + ": stream 'truth': constants/q_offset[2] is nan");
-  SetUp();
-  edit([](hid_t f) { poke(f, "/labels/t_end", {1}, std::nan("")); });
-  EXPECT_EQ(error(), src + ": stream 'labels': t_end[1] is nan");
+  EXPECT_EQ(error_after([](hid_t f) { poke(f, "/emg/data", {12, 3}, std::nan("")); }),
+            src + ": stream 'emg': data[12, 3] is nan");
+  EXPECT_EQ(error_after([](hid_t f) { poke(f, "/mocap/position", {5, 1}, -std::numeric_limits<double>::infinity()); }),
+            src + ": stream 'mocap': position[5, 1] is -inf");
+  EXPECT_EQ(error_after([](hid_t f) { poke(f, "/force/value", {4}, std::nan("")); }),
+            src + ": stream 'force': value[4] is nan");
+  EXPECT_EQ(error_after([](hid_t f) { poke(f, "/truth/constants/q_offset", {2}, std::nan("")); }),
+            src + ": stream 'truth': constants/q_offset[2] is nan");
+  EXPECT_EQ(error_after([](hid_t f) { poke(f, "/labels/t_end", {1}, std::nan("")); }),
+            src + ": stream 'labels': t_end[1] is nan");
 }
 
 TEST_F(RecordingErrors, Labels) {
@@ -281,9 +280,8 @@ TEST_F(RecordingErrors, Labels) {
   EXPECT_EQ(error(), src + ": stream 'labels': gesture[2] = -1 is out of range of 'names' (8 names)");
   edit([](hid_t f) { replace(f, "/labels/gesture", H5T_STD_I64LE, {3}, {0, 1, 1e12}); });
   EXPECT_EQ(error(), src + ": stream 'labels': gesture[2] = 1000000000000 is out of range of 'names' (8 names)");
-  SetUp();
-  edit([](hid_t f) { poke(f, "/labels/t_start", {2}, 14.5); });
-  EXPECT_EQ(error(), src + ": stream 'labels': t_start[2] = 14.5 > t_end[2] = 14");
+  EXPECT_EQ(error_after([](hid_t f) { poke(f, "/labels/t_start", {2}, 14.5); }),
+            src + ": stream 'labels': t_start[2] = 14.5 > t_end[2] = 14");
   SetUp();
   edit([](hid_t f) { H5Adelete_by_name(f, "/labels", "names", H5P_DEFAULT); });
   EXPECT_EQ(error(), src + ": stream 'labels': missing attribute 'names'");
