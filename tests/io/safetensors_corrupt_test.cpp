@@ -29,6 +29,11 @@ std::string entry(std::string_view dtype, std::string_view shape, int begin, int
          std::to_string(begin) + "," + std::to_string(end) + "]}";
 }
 
+// A header of one well-formed tensor, 'w'.
+std::string one_tensor(std::string_view dtype, std::string_view shape, int begin, int end) {
+  return R"({"w":)" + entry(dtype, shape, begin, end) + "}";
+}
+
 std::string error_of(const Bytes& bytes) {
   try {
     SafetensorsFile::parse(bytes, "m.st");
@@ -128,22 +133,22 @@ TEST(SafetensorsCorrupt, EntryFields) {
 }
 
 TEST(SafetensorsCorrupt, ShapeNotNonNegativeIntegers) {
-  EXPECT_EQ(error_of(R"({"w":)" + entry("U8", "[2,-3]", 0, 1) + "}", 1),
+  EXPECT_EQ(error_of(one_tensor("U8", "[2,-3]", 0, 1), 1),
             "m.st: tensor 'w': shape[1] is not a non-negative integer (it is -3)");
-  EXPECT_EQ(error_of(R"({"w":)" + entry("U8", "[1.5]", 0, 1) + "}", 1),
+  EXPECT_EQ(error_of(one_tensor("U8", "[1.5]", 0, 1), 1),
             "m.st: tensor 'w': shape[0] is not a non-negative integer (it is 1.5)");
-  EXPECT_EQ(error_of(R"({"w":)" + entry("U8", "[1.0]", 0, 1) + "}", 1),
+  EXPECT_EQ(error_of(one_tensor("U8", "[1.0]", 0, 1), 1),
             "m.st: tensor 'w': shape[0] is not a non-negative integer (it is 1.0)");
-  EXPECT_EQ(error_of(R"({"w":)" + entry("U8", R"(["1"])", 0, 1) + "}", 1),
+  EXPECT_EQ(error_of(one_tensor("U8", R"(["1"])", 0, 1), 1),
             "m.st: tensor 'w': shape[0] is not a non-negative integer (it is a string)");
-  EXPECT_EQ(error_of(R"({"w":)" + entry("U8", "[true]", 0, 1) + "}", 1),
+  EXPECT_EQ(error_of(one_tensor("U8", "[true]", 0, 1), 1),
             "m.st: tensor 'w': shape[0] is not a non-negative integer (it is a boolean)");
-  EXPECT_EQ(error_of(R"({"w":)" + entry("U8", "[9223372036854775808]", 0, 1) + "}", 1),
+  EXPECT_EQ(error_of(one_tensor("U8", "[9223372036854775808]", 0, 1), 1),
             "m.st: tensor 'w': shape[0] is too large (9223372036854775808)");
   // Past 2^64 a JSON number is no longer an integer.
-  EXPECT_EQ(error_of(R"({"w":)" + entry("U8", "[18446744073709551616]", 0, 1) + "}", 1),
+  EXPECT_EQ(error_of(one_tensor("U8", "[18446744073709551616]", 0, 1), 1),
             "m.st: tensor 'w': shape[0] is not a non-negative integer (it is 1.8446744073709552e+19)");
-  EXPECT_EQ(error_of(R"({"w":)" + entry("U8", "[[1]]", 0, 1) + "}", 1),
+  EXPECT_EQ(error_of(one_tensor("U8", "[[1]]", 0, 1), 1),
             "m.st: tensor 'w': nested deeper than the format allows");
 }
 
@@ -158,7 +163,7 @@ TEST(SafetensorsCorrupt, DataOffsetsNotTwoOrderedIntegers) {
             "m.st: tensor 'w': data_offsets[0] is not a non-negative integer (it is -1)");
   EXPECT_EQ(error_of(R"({"w":{"dtype":"U8","shape":[1],"data_offsets":[0,null]}})", 1),
             "m.st: tensor 'w': data_offsets[1] is not a non-negative integer (it is null)");
-  EXPECT_EQ(error_of(R"({"w":)" + entry("U8", "[0]", 1, 0) + "}", 1),
+  EXPECT_EQ(error_of(one_tensor("U8", "[0]", 1, 0), 1),
             "m.st: tensor 'w': data_offsets [1, 0]: begin is after end");
 }
 
@@ -176,32 +181,32 @@ TEST(SafetensorsCorrupt, MetadataNotAStringMap) {
 // Rule 6: a known dtype.
 TEST(SafetensorsCorrupt, UnknownDtype) {
   const std::string known = " (known: F64, F32, F16, BF16, I64, I32, I16, I8, U64, U32, U16, U8, BOOL)";
-  EXPECT_EQ(error_of(R"({"w":)" + entry("F8_E4M3", "[1]", 0, 1) + "}", 1),
+  EXPECT_EQ(error_of(one_tensor("F8_E4M3", "[1]", 0, 1), 1),
             "m.st: tensor 'w': unknown dtype 'F8_E4M3'" + known);
-  EXPECT_EQ(error_of(R"({"w":)" + entry("f32", "[1]", 0, 4) + "}", 4), "m.st: tensor 'w': unknown dtype 'f32'" + known);
+  EXPECT_EQ(error_of(one_tensor("f32", "[1]", 0, 4), 4), "m.st: tensor 'w': unknown dtype 'f32'" + known);
 }
 
 // Rule 7: the shape's size, computed without overflow, is the span's size.
 TEST(SafetensorsCorrupt, ShapeSizeOverflowsOrDisagreesWithTheSpan) {
-  EXPECT_EQ(error_of(R"({"w":)" + entry("U8", "[4294967296,4294967296]", 0, 0) + "}"),
+  EXPECT_EQ(error_of(one_tensor("U8", "[4294967296,4294967296]", 0, 0)),
             "m.st: tensor 'w': shape [4294967296, 4294967296] of U8 overflows 64 bits");
   // The element count fits in 64 bits, the byte count does not.
-  EXPECT_EQ(error_of(R"({"w":)" + entry("F32", "[4611686018427387904]", 0, 0) + "}"),
+  EXPECT_EQ(error_of(one_tensor("F32", "[4611686018427387904]", 0, 0)),
             "m.st: tensor 'w': shape [4611686018427387904] of F32 overflows 64 bits");
   // As in the reference implementation, the product is taken left to right.
-  EXPECT_EQ(error_of(R"({"w":)" + entry("U8", "[4294967296,4294967296,0]", 0, 0) + "}"),
+  EXPECT_EQ(error_of(one_tensor("U8", "[4294967296,4294967296,0]", 0, 0)),
             "m.st: tensor 'w': shape [4294967296, 4294967296, 0] of U8 overflows 64 bits");
-  EXPECT_EQ(error_of(R"({"w":)" + entry("F32", "[2,3]", 0, 20) + "}", 20),
+  EXPECT_EQ(error_of(one_tensor("F32", "[2,3]", 0, 20), 20),
             "m.st: tensor 'w': shape [2, 3] of F32 is 24 bytes but data_offsets [0, 20] span 20");
-  EXPECT_EQ(error_of(R"({"w":)" + entry("F64", "[]", 0, 4) + "}", 4),
+  EXPECT_EQ(error_of(one_tensor("F64", "[]", 0, 4), 4),
             "m.st: tensor 'w': shape [] of F64 is 8 bytes but data_offsets [0, 4] span 4");
-  EXPECT_EQ(error_of(R"({"w":)" + entry("I16", "[0]", 0, 2) + "}", 2),
+  EXPECT_EQ(error_of(one_tensor("I16", "[0]", 0, 2), 2),
             "m.st: tensor 'w': shape [0] of I16 is 0 bytes but data_offsets [0, 2] span 2");
 }
 
 // Rule 8: the spans tile the data buffer exactly.
 TEST(SafetensorsCorrupt, SpanPastTheEndOfTheData) {
-  EXPECT_EQ(error_of(R"({"w":)" + entry("F32", "[2]", 0, 8) + "}", 4),
+  EXPECT_EQ(error_of(one_tensor("F32", "[2]", 0, 8), 4),
             "m.st: tensor 'w': data_offsets [0, 8] run past the end of the data buffer (4 bytes)");
   EXPECT_EQ(error_of(R"({"a":)" + entry("U8", "[4]", 0, 4) + R"(,"b":)" + entry("U8", "[4]", 4, 8) + "}", 6),
             "m.st: tensor 'b': data_offsets [4, 8] run past the end of the data buffer (6 bytes)");
@@ -212,7 +217,7 @@ TEST(SafetensorsCorrupt, SpanPastTheEndOfTheData) {
 }
 
 TEST(SafetensorsCorrupt, FirstSpanNotAtZero) {
-  EXPECT_EQ(error_of(R"({"w":)" + entry("U8", "[4]", 4, 8) + "}", 8),
+  EXPECT_EQ(error_of(one_tensor("U8", "[4]", 4, 8), 8),
             "m.st: tensor 'w': the first tensor must start at data offset 0, it starts at 4");
 }
 
