@@ -16,6 +16,12 @@ void write_bytes(const std::filesystem::path& p, const Bytes& b) {
   test::write_file(p, std::string(b.begin(), b.end()));
 }
 
+// `midhmi probe <options>` run on `capture`, written to `file` first.
+test::CliResult probe(const std::filesystem::path& file, const Bytes& capture, const std::string& options) {
+  write_bytes(file, capture);
+  return test::run_cli("probe " + options + " --input " + file.string());
+}
+
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
   std::istringstream in(text);
@@ -35,8 +41,7 @@ TEST(ProbeCli, LpbusCaptureWithCorruption) {
   Bytes bad = good;
   bad[20] ^= 0x01;  // payload bit flip
   capture.insert(capture.end(), bad.begin(), bad.end());
-  write_bytes(dir / "cap.bin", capture);
-  const auto r = test::run_cli("probe --protocol lpbus --lpbus-config 0x00041804 --input " + (dir / "cap.bin").string());
+  const auto r = probe(dir / "cap.bin", capture, "--protocol lpbus --lpbus-config 0x00041804");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(lines(r.out), (std::vector<std::string>{"timestamp_s,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,qw,qx,qy,qz",
                                                     "1,1,-0.5,2,0,9.80665,-9.80665,0.5,0.5,0.5,0.5",
@@ -59,8 +64,7 @@ TEST(ProbeCli, LpbusLearnsTheConfigurationFromTheCapture) {
     const Bytes f = lp::encode_frame(1, 9, lp::encode_data(s, c));
     capture.insert(capture.end(), f.begin(), f.end());
   }
-  write_bytes(dir / "cap.bin", capture);
-  const auto r = test::run_cli("probe --protocol lpbus --input " + (dir / "cap.bin").string());
+  const auto r = probe(dir / "cap.bin", capture, "--protocol lpbus");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(lines(r.out), (std::vector<std::string>{"timestamp_s,lin_acc_x,lin_acc_y,lin_acc_z,temperature",
                                                     "0.025,0,0,-9.80665,21.5", "0.0275,0,0,-9.80665,21.5",
@@ -73,8 +77,7 @@ TEST(ProbeCli, MyoPayloads) {
   Bytes emg(32);
   for (int i = 0; i < 32; ++i) emg[i] = static_cast<std::uint8_t>(i - 16);
   emg.push_back(7);  // a partial payload at the end
-  write_bytes(dir / "emg.bin", emg);
-  const auto e = test::run_cli("probe --protocol myo-emg --input " + (dir / "emg.bin").string());
+  const auto e = probe(dir / "emg.bin", emg, "--protocol myo-emg");
   ASSERT_EQ(e.exit_code, 0) << e.err;
   const auto el = lines(e.out);
   ASSERT_EQ(el.size(), 6u);
@@ -86,8 +89,7 @@ TEST(ProbeCli, MyoPayloads) {
   const Bytes imu = {0x00, 0x40, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x08, 0x10, 0, 0, 0, 0, 0};
   Bytes two = imu;
   two.insert(two.end(), imu.begin(), imu.end());
-  write_bytes(dir / "imu.bin", two);
-  const auto i = test::run_cli("probe --protocol myo-imu --rate 100 --input " + (dir / "imu.bin").string());
+  const auto i = probe(dir / "imu.bin", two, "--protocol myo-imu --rate 100");
   ASSERT_EQ(i.exit_code, 0) << i.err;
   EXPECT_EQ(lines(i.out), (std::vector<std::string>{"timestamp_s,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,qw,qx,qy,qz",
                                                     "0,0.017453292519943295,0,0,0,0,9.80665,1,0,0,0",
@@ -117,16 +119,15 @@ TEST(ProbeCli, ArmbandStreams) {
                          Bytes{'z', 'z'}, frame(ab::StreamKind::force, 2, 0, 1, {12.5}),
                          frame(ab::StreamKind::emg, 1, 1, 2, {2, 2, 2, 2})})
     capture.insert(capture.end(), f.begin(), f.end());
-  write_bytes(dir / "cap.bin", capture);
   // Window 1 (TCP): frame 2 gives 1 up as lost, and 1 arrives late (dropped).
-  const auto r = test::run_cli("probe --protocol armband --reorder-window 1 --input " + (dir / "cap.bin").string());
+  const auto r = probe(dir / "cap.bin", capture, "--protocol armband --reorder-window 1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(lines(r.out), (std::vector<std::string>{"timestamp_s,stream,sequence,emg_0,emg_1,force", "2,1,0,0,0,",
                                                     "2.0005,1,0,0,0,", "2.002,1,2,1,-1,", "2.0025,1,2,0.5,0.25,",
                                                     "2,2,0,,,12.5", "frames_ok=4 frames_bad=0 bytes_skipped=2"}));
   EXPECT_NE(r.err.find("1 lost, 0 duplicates, 0 reordered, 1 late"), std::string::npos) << r.err;
   // The default window 8 (UDP) holds 2 until 1 comes, and delivers both in order.
-  const auto w = test::run_cli("probe --protocol armband --input " + (dir / "cap.bin").string());
+  const auto w = probe(dir / "cap.bin", capture, "--protocol armband");
   ASSERT_EQ(w.exit_code, 0) << w.err;
   EXPECT_EQ(lines(w.out), (std::vector<std::string>{"timestamp_s,stream,sequence,emg_0,emg_1,force", "2,1,0,0,0,",
                                                     "2.0005,1,0,0,0,", "2,2,0,,,12.5", "2.001,1,1,2,2,", "2.0015,1,1,2,2,",
