@@ -6,6 +6,7 @@
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/link_key.hpp"
+#include "input_error.hpp"
 #include "midhmi_test.hpp"
 
 namespace midhmi {
@@ -22,12 +23,7 @@ std::filesystem::path key_file(const test::TempDir& dir, const std::string& name
 
 // The InputError's message, or "" when there was none.
 std::string refusal(const std::filesystem::path& p) {
-  try {
-    read_key_file(p);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::input_error_of([&] { read_key_file(p); });
 }
 
 TEST(LinkKey, ReadsTheFormatAndWritesItBack) {

@@ -5,17 +5,13 @@
 #include <sstream>
 
 #include "midhmi/core/error.hpp"
+#include "input_error.hpp"
 
 namespace midhmi::io {
 namespace {
 
 std::string error_of(const std::string& text) {
-  try {
-    CsvTable::parse(text, "imu.csv");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::input_error_of([&] { CsvTable::parse(text, "imu.csv"); });
 }
 
 TEST(CsvTable, ReadsColumnsByName) {
@@ -41,22 +37,13 @@ TEST(CsvTable, ErrorsNameLineAndColumn) {
 
 TEST(CsvTable, MissingColumnListsWhatIsThere) {
   const auto t = CsvTable::parse("t,ax\n0,1\n", "imu.csv");
-  try {
-    t.column_index("gz");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "imu.csv: missing column 'gz' (columns: t, ax)");
-  }
+  EXPECT_EQ(test::input_error_of([&] { t.column_index("gz"); }), "imu.csv: missing column 'gz' (columns: t, ax)");
 }
 
 TEST(CsvTable, NonMonotonicTimeNamesTheLine) {
   const auto t = CsvTable::parse("t,ax\n0,1\n0.1,1\n0.1,1\n", "imu.csv");
-  try {
-    t.require_increasing("t");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "imu.csv:4: column 't': 0.1 does not increase (previous line 3: 0.1)");
-  }
+  EXPECT_EQ(test::input_error_of([&] { t.require_increasing("t"); }),
+            "imu.csv:4: column 't': 0.1 does not increase (previous line 3: 0.1)");
 }
 
 TEST(CsvWriter, WritesHeaderAndRowsThatReadBack) {
