@@ -329,19 +329,7 @@ class Injector {
     pollfd p{listener_, POLLIN, 0};
     if (::poll(&p, 1, 60000) <= 0) return;
     const int in = ::accept(listener_, nullptr, nullptr);
-    int out = -1;
-    for (int i = 0; i < 1000 && out < 0; ++i) {
-      out = ::socket(AF_INET, SOCK_STREAM, 0);
-      sockaddr_in a{};
-      a.sin_family = AF_INET;
-      a.sin_port = htons(std::uint16_t(serve_port));
-      a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-      if (::connect(out, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-        ::close(out);
-        out = -1;
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      }
-    }
+    const int out = connect_loopback(serve_port, 1000);
     Bytes pending;
     std::uint8_t buf[65536];
     const auto send_all = [&](std::span<const std::uint8_t> b) {
@@ -424,19 +412,7 @@ TEST_F(AuthLoopback, AConnectionWithNothingThatVerifiesGivesWayToTheDevice) {
                                 dir / "serve.err");
   const ChildGuard guard{serve};
   // An intruder takes the sEMG port before the armband and sends forged frames, as fast as it can, until it is closed.
-  int intruder = -1;
-  for (int i = 0; i < 500 && intruder < 0; ++i) {
-    intruder = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(std::uint16_t(ports[0]));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(intruder, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-      ::close(intruder);
-      intruder = -1;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  }
+  const int intruder = connect_loopback(ports[0], 500);
   ASSERT_GE(intruder, 0);
   std::atomic<long> forged{0};
   std::thread flood([&] {
@@ -479,22 +455,8 @@ TEST_F(AuthLoopback, ACommandsClientThatNeverReadsHoldsUpNothing) {
                                  "device", "--merge-wait", "5", "--quiet", "--key", key_path_.string()},
                                 dir / "serve.err");
   const ChildGuard guard{serve};
-  const auto connect = [&](int rcvbuf) {
-    for (int i = 0; i < 500; ++i) {
-      const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-      if (rcvbuf > 0) ::setsockopt(s, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
-      sockaddr_in a{};
-      a.sin_family = AF_INET;
-      a.sin_port = htons(std::uint16_t(pc));
-      a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-      if (::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) return s;
-      ::close(s);
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return -1;
-  };
-  const int stalled = connect(4096);    // connects and never reads
-  const int reader = connect(0);
+  const int stalled = connect_loopback(pc, 500, 4096);  // connects and never reads
+  const int reader = connect_loopback(pc, 500);
   ASSERT_GE(stalled, 0) << test::read_file(dir / "serve.err");
   ASSERT_GE(reader, 0);
   std::string received;

@@ -1,10 +1,15 @@
 #pragma once
 // Loopback ports for the tests that open real sockets: the kernel picks a
-// free ephemeral port when a socket binds to port 0.
+// free ephemeral port when a socket binds to port 0; clients connect while
+// the server under test is still starting.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <cstdint>
+#include <thread>
 
 namespace midhmi::test {
 
@@ -26,6 +31,24 @@ inline int free_port(int type = SOCK_STREAM) {
   const int port = bind_loopback(s);
   ::close(s);
   return port;
+}
+
+/// A TCP socket connected to 127.0.0.1:`port`, tried up to `attempts` times
+/// 10 ms apart while the server starts; `rcvbuf` > 0 sets SO_RCVBUF before
+/// connecting. -1 when no attempt connects.
+inline int connect_loopback(int port, int attempts, int rcvbuf = 0) {
+  for (int i = 0; i < attempts; ++i) {
+    const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (rcvbuf > 0) ::setsockopt(s, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(std::uint16_t(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) return s;
+    ::close(s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return -1;
 }
 
 }  // namespace midhmi::test
