@@ -110,6 +110,20 @@ PoseConfig ekf_on_true_labels() {
   return c;
 }
 
+// Feeds `est` the readings of `model` along `traj` at 400 Hz, with the true
+// stationarity labels and the simulator's attitude; `on_pose(t, truth, pose)`
+// sees each output.
+template <class Estimator, class OnPose>
+void run_on_true_labels(Estimator& est, const sim::ReachHoldTrajectory& traj, sim::ImuModel& model, OnPose&& on_pose) {
+  for (int k = 0; k / 400.0 < traj.duration(); ++k) {
+    const double t = k / 400.0;
+    const auto state = traj.at(t);
+    const auto r = model.read(state);
+    const ImuSample s{t, r.specific_force, r.gyro, static_cast<std::int8_t>(traj.is_holding(t))};
+    on_pose(t, state, est.update(s, &r.imuworld_q_body));
+  }
+}
+
 struct SimulatedRun {
   V final_error;
   Eigen::Matrix3d final_position_covariance, final_acc_bias_covariance;
@@ -139,13 +153,9 @@ SimulatedRun reaches_with_biases(bool zero_rate_update, unsigned seed) {
   c.estimator.ekf.zero_rate_update = zero_rate_update;
   auto est = make_hand_pose_estimator(c, 400);
   SimulatedRun out;
-  for (int k = 0; k / 400.0 < traj.duration(); ++k) {
-    const double t = k / 400.0;
-    const auto state = traj.at(t);
-    const auto r = model.read(state);
-    ImuSample s{t, r.specific_force, r.gyro, static_cast<std::int8_t>(traj.is_holding(t))};
-    out.final_error = est.update(s, &r.imuworld_q_body).world_p_hand - state.world_p_body;
-  }
+  run_on_true_labels(est, traj, model, [&](double, const auto& state, const auto& pose) {
+    out.final_error = pose.world_p_hand - state.world_p_body;
+  });
   const auto& ekf = dynamic_cast<const ZuptEkf&>(est.estimator());
   out.final_position_covariance = ekf.covariance().block<3, 3>(kP, kP);
   out.final_acc_bias_covariance = ekf.covariance().block<3, 3>(kBa, kBa);
@@ -193,13 +203,9 @@ TEST(ZuptEkf, BiasStatesPayOnBiasedSensors) {
     PoseConfig c = ekf_on_true_labels();
     c.estimator.ekf.estimate_biases = with_bias;
     auto est = make_hand_pose_estimator(c, 400);
-    for (int k = 0; k / 400.0 < traj.duration(); ++k) {
-      const double t = k / 400.0;
-      const auto state = traj.at(t);
-      const auto r = model.read(state);
-      const auto& pose = est.update({t, r.specific_force, r.gyro, std::int8_t(traj.is_holding(t))}, &r.imuworld_q_body);
+    run_on_true_labels(est, traj, model, [&](double t, const auto& state, const auto& pose) {
       if (t > 10 && traj.is_holding(t)) run_worst = std::max(run_worst, (pose.world_p_hand - state.world_p_body).norm());
-    }
+    });
     worst[with_bias] += run_worst;
   }
   // About a fifth less over these draws (0.64 against 0.78 m summed).
