@@ -9,6 +9,7 @@
 #include "midhmi/calib/orientation_series.hpp"
 #include "midhmi/geometry/so3.hpp"
 #include "midhmi_test.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::calib::test {
 
@@ -19,12 +20,7 @@ constexpr double kTwoPi = 6.283185307179586;
 /// what a fit refuses and why.
 template <class Fit>
 std::string degenerate_message(Fit&& fit) {
-  try {
-    fit();
-  } catch (const DegenerateData& e) {
-    return e.what();
-  }
-  return "(no DegenerateData thrown)";
+  return midhmi::test::thrown_message<DegenerateData>(fit, "(no DegenerateData thrown)");
 }
 
 struct Truth {

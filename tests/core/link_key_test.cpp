@@ -6,7 +6,7 @@
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/link_key.hpp"
-#include "input_error.hpp"
+#include "thrown_message.hpp"
 #include "midhmi_test.hpp"
 
 namespace midhmi {
@@ -23,7 +23,7 @@ std::filesystem::path key_file(const test::TempDir& dir, const std::string& name
 
 // The InputError's message, or "" when there was none.
 std::string refusal(const std::filesystem::path& p) {
-  return test::input_error_of([&] { read_key_file(p); });
+  return test::thrown_message([&] { read_key_file(p); });
 }
 
 TEST(LinkKey, ReadsTheFormatAndWritesItBack) {

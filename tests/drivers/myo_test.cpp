@@ -7,6 +7,7 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/drivers/myo.hpp"
 #include "stream_helpers.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::drivers {
 namespace {
@@ -66,12 +67,7 @@ TEST(MyoSetMode, ByteExact) {
 
 TEST(MyoSetMode, RejectsWhatMyohwDoesNotDefine) {
   const auto error = [](const Bytes& b) {
-    try {
-      myo::decode_set_mode(b);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+    return midhmi::test::thrown_message([&] { myo::decode_set_mode(b); }, "no error");
   };
   EXPECT_EQ(error(hex("01 03 02 01")), "MYO set-mode command is 4 bytes, expected 5");
   EXPECT_EQ(error(hex("03 03 02 01 00")), "MYO set-mode command: byte 0 is 3, expected 1 (set mode)");

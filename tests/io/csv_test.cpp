@@ -5,13 +5,13 @@
 #include <sstream>
 
 #include "midhmi/core/error.hpp"
-#include "input_error.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::io {
 namespace {
 
 std::string error_of(const std::string& text) {
-  return test::input_error_of([&] { CsvTable::parse(text, "imu.csv"); });
+  return test::thrown_message([&] { CsvTable::parse(text, "imu.csv"); });
 }
 
 TEST(CsvTable, ReadsColumnsByName) {
@@ -37,12 +37,12 @@ TEST(CsvTable, ErrorsNameLineAndColumn) {
 
 TEST(CsvTable, MissingColumnListsWhatIsThere) {
   const auto t = CsvTable::parse("t,ax\n0,1\n", "imu.csv");
-  EXPECT_EQ(test::input_error_of([&] { t.column_index("gz"); }), "imu.csv: missing column 'gz' (columns: t, ax)");
+  EXPECT_EQ(test::thrown_message([&] { t.column_index("gz"); }), "imu.csv: missing column 'gz' (columns: t, ax)");
 }
 
 TEST(CsvTable, NonMonotonicTimeNamesTheLine) {
   const auto t = CsvTable::parse("t,ax\n0,1\n0.1,1\n0.1,1\n", "imu.csv");
-  EXPECT_EQ(test::input_error_of([&] { t.require_increasing("t"); }),
+  EXPECT_EQ(test::thrown_message([&] { t.require_increasing("t"); }),
             "imu.csv:4: column 't': 0.1 does not increase (previous line 3: 0.1)");
 }
 

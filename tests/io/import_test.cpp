@@ -7,7 +7,7 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/io/csv_import.hpp"
 #include "midhmi/io/myo_dataset.hpp"
-#include "input_error.hpp"
+#include "thrown_message.hpp"
 #include "midhmi_test.hpp"
 
 namespace midhmi::io {
@@ -54,11 +54,11 @@ TEST(MyoDataset, BrokenFilesAreNamedWithTheByteOffset) {
   for (int i = 0; i < 28; ++i) write_dat(dir / ("classe_" + std::to_string(i) + ".dat"), std::vector<std::int16_t>(16, 3));
   EXPECT_EQ(read_myo_session(dir.path(), "X", "Y").emg->size(), 28u * 2u);
   write_dat(dir / "classe_5.dat", {1, 2, 3, 4, 5, 6, 7, 8, 300, 0, 0, 0, 0, 0, 0, 0});
-  const std::string out_of_range = test::input_error_of([&] { read_myo_session(dir.path(), "X", "Y"); });
+  const std::string out_of_range = test::thrown_message([&] { read_myo_session(dir.path(), "X", "Y"); });
   EXPECT_NE(out_of_range.find("classe_5.dat: byte offset 16: value 300 is outside the MYO's -128..127"), std::string::npos)
       << out_of_range;
   write_dat(dir / "classe_5.dat", {1, 2, 3});
-  const std::string torn = test::input_error_of([&] { read_myo_session(dir.path(), "X", "Y"); });
+  const std::string torn = test::thrown_message([&] { read_myo_session(dir.path(), "X", "Y"); });
   EXPECT_NE(torn.find("classe_5.dat: 6 bytes is not a whole number"), std::string::npos) << torn;
   std::filesystem::remove(dir / "classe_5.dat");
   EXPECT_THROW(read_myo_session(dir.path(), "X", "Y"), InputError);
@@ -106,11 +106,11 @@ TEST(CsvImport, BadFieldsAreNamed) {
   CsvImportOptions o;
   o.rate_hz = 100;
   o.label_column = "g";
-  const std::string not_a_gesture = test::input_error_of([&] { import_csv({dir / "s.csv"}, o); });
+  const std::string not_a_gesture = test::thrown_message([&] { import_csv({dir / "s.csv"}, o); });
   EXPECT_NE(not_a_gesture.find("s.csv:3: column 'g': 1.500000 is not a gesture index"), std::string::npos) << not_a_gesture;
   o.label_column.reset();
   o.emg_columns = {"emg_9"};
-  const std::string no_such_column = test::input_error_of([&] { import_csv({dir / "s.csv"}, o); });
+  const std::string no_such_column = test::thrown_message([&] { import_csv({dir / "s.csv"}, o); });
   EXPECT_NE(no_such_column.find("missing column 'emg_9'"), std::string::npos) << no_such_column;
   o.emg_columns.clear();
   o.rate_hz = 0;

@@ -19,6 +19,7 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi_test.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::io {
 namespace {
@@ -90,12 +91,7 @@ class RecordingErrors : public ::testing::Test {
   }
 
   std::string error() {
-    try {
-      read_recording(path);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "no error";
+    return test::thrown_message([&] { read_recording(path); }, "no error");
   }
 };
 

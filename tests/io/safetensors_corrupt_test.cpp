@@ -7,6 +7,7 @@
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/io/safetensors.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::io {
 namespace {
@@ -35,12 +36,7 @@ std::string one_tensor(std::string_view dtype, std::string_view shape, int begin
 }
 
 std::string error_of(const Bytes& bytes) {
-  try {
-    SafetensorsFile::parse(bytes, "m.st");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::thrown_message([&] { SafetensorsFile::parse(bytes, "m.st"); }, "no error");
 }
 
 std::string error_of(std::string_view header, std::size_t data = 0) { return error_of(file_bytes(header, data)); }

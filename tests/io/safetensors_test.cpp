@@ -11,6 +11,7 @@
 
 #include "midhmi/core/error.hpp"
 #include "midhmi_test.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::io {
 namespace {
@@ -305,12 +306,7 @@ TEST(Safetensors, ValuesWidenWithoutLoss) {
 }
 
 std::string values_error(const SafetensorsFile& f, auto read) {
-  try {
-    read(f);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::thrown_message([&] { read(f); }, "no error");
 }
 
 TEST(Safetensors, ValuesRefuseLossyOrMeaninglessConversions) {

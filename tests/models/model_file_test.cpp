@@ -9,6 +9,7 @@
 #include "allocation_counter.hpp"
 #include "fixture.hpp"
 #include "midhmi_test.hpp"
+#include "thrown_message.hpp"
 
 MIDHMI_DEFINE_ALLOCATION_COUNTER
 
@@ -41,12 +42,7 @@ io::SafetensorsFile rewrite(const io::SafetensorsFile& in, const std::function<b
 }
 
 std::string load_error(const io::SafetensorsFile& f) {
-  try {
-    Model<float>::from_file(f);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(loaded)";
+  return test::thrown_message([&] { Model<float>::from_file(f); }, "(loaded)");
 }
 
 TEST(ModelFile, LoadsEveryNetworkOfAFile) {
