@@ -40,10 +40,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     ab::Decoder whole(o), pieces(o);
     Record a, b;
-    whole.feed(stream, a);
-    whole.finish(a);
-    midhmi::fuzz::feed_in_pieces(stream, sizes, [&](std::span<const std::uint8_t> p) { pieces.feed(p, b); });
-    pieces.finish(b);
+    midhmi::fuzz::feed_whole_and_in_pieces(stream, sizes, whole, a, pieces, b);
     const ab::DecoderCounters ca = whole.counters(), cb = pieces.counters();
     FUZZ_CHECK(static_cast<const midhmi::drivers::FrameCounters&>(ca) == static_cast<const midhmi::drivers::FrameCounters&>(cb));
     FUZZ_CHECK(static_cast<const midhmi::drivers::ReorderCounters&>(ca) == static_cast<const midhmi::drivers::ReorderCounters&>(cb));

@@ -54,10 +54,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     auth::Verifier whole(fuzz_key(), options), pieces(fuzz_key(), options);
     Record a, b;
-    whole.feed(stream, a);
-    whole.finish(a);
-    midhmi::fuzz::feed_in_pieces(stream, sizes, [&](std::span<const std::uint8_t> p) { pieces.feed(p, b); });
-    pieces.finish(b);
+    midhmi::fuzz::feed_whole_and_in_pieces(stream, sizes, whole, a, pieces, b);
     FUZZ_CHECK(whole.counters() == pieces.counters());
     FUZZ_CHECK(a.payloads == b.payloads && a.counters == b.counters);
     const auth::VerifierCounters c = whole.counters();

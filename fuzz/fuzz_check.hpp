@@ -53,4 +53,16 @@ void feed_in_pieces(std::span<const std::uint8_t> bytes, std::span<const std::ui
   }
 }
 
+/// Feeds `bytes` to `whole` at once and to `pieces` in pieces (as
+/// feed_in_pieces does), finishing both into `a` and `b`: the two runs a
+/// target compares to check that chunking does not change the result.
+template <class Parser, class Sink>
+void feed_whole_and_in_pieces(std::span<const std::uint8_t> bytes, std::span<const std::uint8_t> sizes, Parser& whole,
+                              Sink& a, Parser& pieces, Sink& b) {
+  whole.feed(bytes, a);
+  whole.finish(a);
+  feed_in_pieces(bytes, sizes, [&](std::span<const std::uint8_t> p) { pieces.feed(p, b); });
+  pieces.finish(b);
+}
+
 }  // namespace midhmi::fuzz

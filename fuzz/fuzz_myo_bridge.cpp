@@ -37,10 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     myo::BridgeParser whole, pieces;
     Record a, b;
-    whole.feed(stream, a);
-    whole.finish(a);
-    midhmi::fuzz::feed_in_pieces(stream, sizes, [&](std::span<const std::uint8_t> p) { pieces.feed(p, b); });
-    pieces.finish(b);
+    midhmi::fuzz::feed_whole_and_in_pieces(stream, sizes, whole, a, pieces, b);
     const auto ca = whole.counters(), cb = pieces.counters();
     FUZZ_CHECK(static_cast<const midhmi::drivers::FrameCounters&>(ca) == static_cast<const midhmi::drivers::FrameCounters&>(cb));
     FUZZ_CHECK(ca.emg_lost == cb.emg_lost && ca.imu_lost == cb.imu_lost && ca.out_of_order == cb.out_of_order);
