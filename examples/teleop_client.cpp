@@ -17,7 +17,6 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,24 +24,25 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/link_key.hpp"
 #include "midhmi/drivers/auth_verifier.hpp"
+#include "midhmi/online/command_json.hpp"
 #include "midhmi/transport/byte_stream.hpp"
 
 namespace auth = midhmi::drivers::auth;
 
 namespace {
 
-// Prints one command; false when it is not one.
+// Prints one command; false when it is not one (the reason on stderr).
 bool show(const std::string& line) {
-  const auto c = nlohmann::json::parse(line, nullptr, false);
-  if (c.is_discarded()) {
-    std::cerr << "not a JSON line: " << line << "\n";
+  midhmi::online::Command c;
+  try {
+    c = midhmi::online::parse_command(line);  // the documented JSON-lines format (docs/protocols.md)
+  } catch (const midhmi::InputError& e) {
+    std::cerr << "not a command: " << e.what() << "\n";
     return false;
   }
-  const auto& p = c["robot_position"];
-  std::printf("t=%.3f %-5s %-3s grip=%5.1f N  robot p=(%+.3f %+.3f %+.3f)%s%s\n", c["t"].get<double>(),
-              c["valid"].get<bool>() ? "valid" : "HOLD", c["gesture"].get<std::string>().c_str(), c["grip_force"].get<double>(),
-              p[0].get<double>(), p[1].get<double>(), p[2].get<double>(), c["valid"].get<bool>() ? "" : "  reason=",
-              c["valid"].get<bool>() ? "" : c["reason"].get<std::string>().c_str());
+  const Eigen::Vector3d& p = c.robot_position;
+  std::printf("t=%.3f %-5s %-3s grip=%5.1f N  robot p=(%+.3f %+.3f %+.3f)%s%s\n", c.t, c.valid ? "valid" : "HOLD",
+              c.gesture.c_str(), c.grip_force, p.x(), p.y(), p.z(), c.valid ? "" : "  reason=", c.valid ? "" : c.reason.c_str());
   return true;
 }
 
@@ -100,9 +100,6 @@ int main(int argc, char** argv) {
     }
   } catch (const midhmi::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  } catch (const nlohmann::json::exception& e) {
-    std::cerr << "error: a command lacks a field: " << e.what() << "\n";
     return 1;
   }
   return 0;
