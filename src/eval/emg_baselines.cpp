@@ -8,6 +8,7 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/io/myo_dataset.hpp"
 #include "midhmi/train/baselines.hpp"
+#include "midhmi/train/per_recording.hpp"
 #include "midhmi/train/train_model.hpp"
 
 namespace midhmi::eval {
@@ -41,7 +42,7 @@ std::vector<BaselineResult> run_baselines(const std::vector<BaselineSubject>& su
     const nlohmann::json r = train::classical_baselines(d, d.test, o);
     for (const auto& name : setup.classifiers)
       for (std::size_t k = 0; k < subject.tests.size(); ++k) {
-        const auto& per = r.at(name).at("per_recording").at(data.test.sources[k]);
+        const auto& per = r.at(name).at("per_recording").at(train::recording_key(data.test.sources[k]));
         out.push_back({subject.name, name, subject.tests[k].session, per.at("CA").get<double>(), per.at("windows").get<std::size_t>()});
       }
   }

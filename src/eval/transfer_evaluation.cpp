@@ -5,6 +5,7 @@
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/train/baselines.hpp"
+#include "midhmi/train/per_recording.hpp"
 #include "midhmi/train/export.hpp"
 
 namespace midhmi::eval {
@@ -26,7 +27,7 @@ train::TrainData data_of(const BaselineSubject& b, const io::Recording& train_se
 void add_per_recording(std::vector<BaselineResult>& out, const BaselineSubject& b, const std::string& method,
                        const train::TrainData& data, const json& per_recording) {
   for (std::size_t k = 0; k < b.tests.size(); ++k) {
-    const json& r = per_recording.at(data.test.sources[k]);
+    const json& r = per_recording.at(train::recording_key(data.test.sources[k]));
     out.push_back({b.name, method, b.tests[k].session, r.at("CA").get<double>(), r.at("windows").get<std::size_t>()});
   }
 }

@@ -1,11 +1,11 @@
 #include "midhmi/train/baselines.hpp"
 
-#include <map>
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/signal/classifiers/make_classifier.hpp"
 #include "midhmi/signal/classifiers/standardised_classifier.hpp"
 #include "midhmi/signal/metrics.hpp"
+#include "midhmi/train/per_recording.hpp"
 
 namespace midhmi::train {
 
@@ -43,17 +43,7 @@ nlohmann::json classical_baselines(const Dataset& d, const std::vector<SessionDa
     if (!test.y.empty()) {
       r["CA"] = signal::classification_accuracy(test.y, predicted);
       r["macro_F1"] = signal::macro_f1(signal::confusion_matrix(test.y, predicted, classes));
-      std::map<std::string, std::pair<long, long>> per;
-      std::vector<std::string> order;
-      for (std::size_t i = 0; i < windows.size(); ++i) {
-        const std::string& source = windows[i].session->source;
-        if (!per.count(source)) order.push_back(source);
-        per[source].first += predicted[i] == test.y[i];
-        ++per[source].second;
-      }
-      nlohmann::json by = nlohmann::json::object();
-      for (const auto& s : order) by[s] = {{"CA", double(per[s].first) / double(per[s].second)}, {"windows", per[s].second}};
-      r["per_recording"] = by;
+      r["per_recording"] = per_recording_ca(windows, test.y, predicted);
     }
     out[name] = r;
   }

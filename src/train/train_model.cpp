@@ -12,6 +12,7 @@
 #include "midhmi/core/version.hpp"
 #include "midhmi/train/electrode_rotation.hpp"
 #include "midhmi/train/export.hpp"
+#include "midhmi/train/per_recording.hpp"
 #include "midhmi/core/random.hpp"
 #include "midhmi/signal/dataset_split.hpp"
 #include "midhmi/signal/metrics.hpp"
@@ -80,26 +81,6 @@ json network_json(const NetworkReport& r, const std::string& metric) {
           {"validation_items", r.val_items}};
 }
 
-// CA of each recording of a split (its windows, in all_windows() order).
-json per_recording(const std::vector<WindowRef>& windows, const std::vector<int>& truth, const std::vector<int>& predicted) {
-  std::map<std::string, std::pair<long, long>> right_total;
-  std::vector<std::string> order;
-  for (std::size_t i = 0; i < windows.size(); ++i) {
-    const std::string& source = windows[i].session->source;
-    if (!right_total.count(source)) order.push_back(source);
-    auto& rt = right_total[source];
-    rt.first += truth[i] == predicted[i];
-    ++rt.second;
-  }
-  json out = json::object();
-  for (const auto& source : order) {
-    const auto& [right, total] = right_total[source];
-    // By file name, as the model file's provenance names them: a metrics
-    // file does not carry the folders of the machine that wrote it.
-    out[std::filesystem::path(source).filename().string()] = {{"CA", double(right) / double(total)}, {"windows", total}};
-  }
-  return out;
-}
 
 json gesture_metrics(AdfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split) {
   const auto windows = all_windows(split);
@@ -123,7 +104,7 @@ json gesture_metrics(AdfNetTrain<float>& net, const Dataset& d, const std::vecto
           {"confusion_matrix_rows", "true class; columns: predicted class"},
           {"recall", per_class},
           {"macro_F1", signal::macro_f1(cm)},
-          {"per_recording", per_recording(windows, truth, predicted)}};
+          {"per_recording", per_recording_ca(windows, truth, predicted)}};
 }
 
 json force_metrics(McfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split, int gesture,

@@ -80,6 +80,8 @@ TEST_F(TrainCli, TrainsEveryNetworkAndTheFileDecodes) {
   EXPECT_EQ(splits.at("train"), json({"S01_session1.h5", "S01_session2.h5", "S01_session3.h5"}));
   EXPECT_EQ(splits.at("test"), json({"S01_session5.h5"}));
   EXPECT_TRUE(m.at("gesture").at("per_recording").contains("S01_session5.h5")) << "the metrics name them alike";
+  for (const char* baseline : {"LDA", "RF"})
+    EXPECT_TRUE(m.at("baselines").at(baseline).at("per_recording").contains("S01_session5.h5")) << baseline << " names them alike too";
   const Decoder d = Decoder::from_file(model);
   EXPECT_EQ(d.class_names().size(), 8u);
 

@@ -29,7 +29,7 @@ struct FeatureRows {
 FeatureRows feature_rows(const std::vector<SessionData>& split, const signal::WindowSamples& samples,
                          const signal::FeatureExtractor& features);
 
-/// Per classifier: {"CA", "macro_F1", "windows", "per_recording": {source: {"CA", "windows"}}},
+/// Per classifier: {"CA", "macro_F1", "windows", "per_recording": {recording_key(source): {"CA", "windows"}}},
 /// trained on the dataset's training windows and scored on `scored`.
 /// InputError when the training split has no window.
 nlohmann::json classical_baselines(const Dataset& d, const std::vector<SessionData>& scored, const BaselineOptions& options);
