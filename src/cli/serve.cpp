@@ -133,15 +133,8 @@ int run_serve(int argc, char** argv) {
   add(online::StreamRole::emg, args.get("emg"), "emg");
   if (auto h = args.get_optional("hand-imu")) add(online::StreamRole::hand, *h, "hand-imu");
   if (auto f = args.get_optional("forearm-imu")) add(online::StreamRole::forearm, *f, "forearm-imu");
-  if (!plain.empty() || (sink && !commands_key)) {  // once, at the start
-    std::string names;
-    for (const auto& n : plain) names += (names.empty() ? "" : ", ") + n;
-    std::cerr << "midhmi serve: authentication is off";
-    if (!plain.empty()) std::cerr << " for " << names << ": frames from any host that reaches these links are decoded as the operator's";
-    if (sink && !commands_key)
-      std::cerr << (plain.empty() ? " for the commands" : "; for the commands too") << ": a client cannot tell them from forged ones";
-    std::cerr << " (--key FILE; docs/protocols.md, \"Authenticated links\")\n";
-  }
+  if (const std::string w = online::unauthenticated_links_warning(plain, sink && !commands_key); !w.empty())
+    std::cerr << "midhmi serve: " << w << "\n";  // once, at the start
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -159,12 +152,8 @@ int run_serve(int argc, char** argv) {
   if (sink) sink->flush(std::chrono::seconds(2));  // what waits for a slow client: a bounded wait, then counted as dropped
   std::vector<std::pair<std::string, std::string>> extra = {{"commands_dropped_bytes", std::to_string(sink ? sink->dropped_bytes() : 0)},
                                                             {"commands_dropped", std::to_string(sink ? sink->dropped_messages() : 0)}};
-  if (ros2) {
-    const auto& c = ros2->counters();
-    for (auto [k, v] : {std::pair{"ros2_outputs", c.outputs}, {"ros2_failed_writes", c.failed_writes}, {"ros2_robot_poses", c.robot_poses},
-                        {"ros2_rejected_poses", c.rejected_poses}})
-      extra.emplace_back(k, std::to_string(v));
-  }
+  if (ros2)
+    for (auto& field : online::ros2_summary_fields(ros2->counters())) extra.push_back(std::move(field));
   std::cerr << "midhmi serve: " << online::summary_line(session.status(), extra) << "\n";
   return 0;
 }

@@ -35,4 +35,15 @@ std::string rejection_fields(const std::string& p, const auth::VerifierCounters&
          "_unauthenticated=" + std::to_string(c.unauthenticated);
 }
 
+std::string unauthenticated_links_warning(const std::vector<std::string>& plain_inputs, bool commands_unsigned) {
+  if (plain_inputs.empty() && !commands_unsigned) return "";
+  std::string names;
+  for (const auto& n : plain_inputs) names += (names.empty() ? "" : ", ") + n;
+  std::string w = "authentication is off";
+  if (!plain_inputs.empty()) w += " for " + names + ": frames from any host that reaches these links are decoded as the operator's";
+  if (commands_unsigned)
+    w += std::string(plain_inputs.empty() ? " for the commands" : "; for the commands too") + ": a client cannot tell them from forged ones";
+  return w + " (--key FILE; docs/protocols.md, \"Authenticated links\")";
+}
+
 }  // namespace midhmi::online

@@ -31,6 +31,12 @@ LinkIdentity link_identity(const std::string& stream);
 /// reordered by up to 64 frames, a byte stream none.
 drivers::auth::Verifier make_verifier(const LinkKey& key, const std::string& stream, bool datagrams);
 
+/// What a session says once at its start when some links take frames
+/// without a key: `plain_inputs` names the input streams without one,
+/// `commands_unsigned` says the commands go out unsigned. Empty when every
+/// link is authenticated.
+std::string unauthenticated_links_warning(const std::vector<std::string>& plain_inputs, bool commands_unsigned);
+
 /// Puts each message in one authenticated frame of its link, with counters
 /// starting at the wall clock in microseconds (clock_counter_start), so that
 /// a restarted sender never repeats one.

@@ -24,6 +24,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "midhmi/decoder.hpp"
@@ -59,6 +60,10 @@ struct Ros2Counters {
   long robot_poses = 0;     ///< robot poses taken
   long rejected_poses = 0;  ///< robot poses refused (not finite, zero quaternion, another frame)
 };
+
+/// The counters as key=value pairs for online::summary_line: ros2_outputs,
+/// ros2_failed_writes, ros2_robot_poses, ros2_rejected_poses.
+std::vector<std::pair<std::string, std::string>> ros2_summary_fields(const Ros2Counters& c);
 
 /// Whether this build of midhmi has ROS 2 support (Cyclone DDS found).
 bool ros2_available() noexcept;
