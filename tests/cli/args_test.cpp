@@ -29,14 +29,24 @@ bool parse(Args& args, std::vector<std::string> words) {
   return args.parse(int(argv.size()), argv.data(), out);
 }
 
-TEST(Args, BoundOptionsShowTheStructsDefaults) {
+// Every kind of bound option, declared once; Args stays where it was made
+// (its readers refer to it), so the test cases use this object in place.
+struct BoundArgs {
   Options o;
-  Args args("test", "bound options");
-  args.option("scale", "X", "a number", &o.scale)
-      .option("prefix", "TEXT", "a string with a default", &o.prefix)
-      .option("subject", "NAME", "a string without one", &o.subject)
-      .option("names", "LIST", "a list", &o.names);
-  const std::string help = args.help();
+  Args args{"test", "bound options"};
+  BoundArgs() {
+    args.option("scale", "X", "a number", &o.scale)
+        .flag("loud", "a switch", &o.loud)
+        .option("prefix", "TEXT", "a string with a default", &o.prefix)
+        .option("subject", "NAME", "a string without one", &o.subject)
+        .option("column", "NAME", "an optional string", &o.column)
+        .option("names", "LIST", "a list", &o.names);
+  }
+};
+
+TEST(Args, BoundOptionsShowTheStructsDefaults) {
+  BoundArgs b;
+  const std::string help = b.args.help();
   EXPECT_NE(help.find("a number (default: 2.5)"), std::string::npos) << help;
   EXPECT_NE(help.find("a string with a default (default: emg)"), std::string::npos) << help;
   EXPECT_NE(help.find("a string without one\n"), std::string::npos) << help;
@@ -44,15 +54,9 @@ TEST(Args, BoundOptionsShowTheStructsDefaults) {
 }
 
 TEST(Args, BoundOptionsKeepTheirDefaultsWhenNotGiven) {
-  Options o;
-  Args args("test", "bound options");
-  args.option("scale", "X", "a number", &o.scale)
-      .flag("loud", "a switch", &o.loud)
-      .option("prefix", "TEXT", "a string", &o.prefix)
-      .option("subject", "NAME", "a string", &o.subject)
-      .option("column", "NAME", "an optional string", &o.column)
-      .option("names", "LIST", "a list", &o.names);
-  ASSERT_TRUE(parse(args, {"test"}));
+  BoundArgs b;
+  const Options& o = b.o;
+  ASSERT_TRUE(parse(b.args, {"test"}));
   EXPECT_EQ(o.scale, 2.5);
   EXPECT_FALSE(o.loud);
   EXPECT_EQ(o.prefix, "emg");
@@ -62,15 +66,9 @@ TEST(Args, BoundOptionsKeepTheirDefaultsWhenNotGiven) {
 }
 
 TEST(Args, BoundOptionsReadTheCommandLine) {
-  Options o;
-  Args args("test", "bound options");
-  args.option("scale", "X", "a number", &o.scale)
-      .flag("loud", "a switch", &o.loud)
-      .option("prefix", "TEXT", "a string", &o.prefix)
-      .option("subject", "NAME", "a string", &o.subject)
-      .option("column", "NAME", "an optional string", &o.column)
-      .option("names", "LIST", "a list", &o.names);
-  ASSERT_TRUE(parse(args, {"test", "--scale", "0.125", "--loud", "--prefix=ch", "--subject", "S7", "--column", "force",
+  BoundArgs b;
+  const Options& o = b.o;
+  ASSERT_TRUE(parse(b.args, {"test", "--scale", "0.125", "--loud", "--prefix=ch", "--subject", "S7", "--column", "force",
                            "--names", "x,y", "--names", "z"}));
   EXPECT_EQ(o.scale, 0.125);
   EXPECT_TRUE(o.loud);
