@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "args.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::cli {
 namespace {
@@ -83,18 +84,12 @@ TEST(Args, ABoundRequiredNumberMustBeGivenAndBeANumber) {
   Args args("test", "a required number");
   args.option("rate", "HZ", "a rate", &rate, true);
   EXPECT_EQ(args.help().find("(default:"), std::string::npos);
-  try {
-    parse(args, {"test"});
-    FAIL() << "a missing required option parsed";
-  } catch (const UsageError& e) {
-    EXPECT_EQ(std::string(e.what()), "missing required option --rate");
-  }
-  try {
-    parse(args, {"test", "--rate", "2k"});
-    FAIL() << "'2k' parsed as a number";
-  } catch (const UsageError& e) {
-    EXPECT_EQ(std::string(e.what()), "--rate: '2k' is not a number");
-  }
+  EXPECT_EQ(test::thrown_message<UsageError>([&] { parse(args, {"test"}); }),
+            "missing required option --rate");
+  EXPECT_EQ(test::thrown_message<UsageError>([&] {
+              parse(args, {"test", "--rate", "2k"});
+            }),
+            "--rate: '2k' is not a number");
   EXPECT_EQ(rate, 0.0);  // nothing is written when parsing fails
   ASSERT_TRUE(parse(args, {"test", "--rate", "2000"}));
   EXPECT_EQ(rate, 2000.0);

@@ -9,6 +9,7 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/drivers/lpbus.hpp"
 #include "stream_helpers.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::drivers {
 namespace {
@@ -182,13 +183,11 @@ TEST(LpbusData, Int16RoundsAndSaturates) {
 }
 
 TEST(LpbusData, WrongPayloadSizeNamesBothLengths) {
-  try {
-    lpbus::decode_data(payload_of(kInt16Frame), kFloatConfig);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "LP-BUS data frame: payload is 24 bytes, the configuration (gyro, acc, quaternion; float32; 100 Hz) needs 44");
-  }
+  std::string message = midhmi::test::thrown_message(
+      [&] { lpbus::decode_data(payload_of(kInt16Frame), kFloatConfig); });
+  EXPECT_EQ(message,
+            "LP-BUS data frame: payload is 24 bytes, the configuration (gyro, "
+            "acc, quaternion; float32; 100 Hz) needs 44");
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/eval/online_evaluation.hpp"
 #include "midhmi/models/default_model.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::eval {
 namespace {
@@ -74,12 +75,14 @@ TEST(OnlineEvaluation, AStoredEvaluationReadsBackToTheSameTables) {
   EXPECT_EQ(back.description, e.description);
   EXPECT_EQ(back.markdown(), e.markdown());
   EXPECT_NE(e.markdown().find("| figure | latch | smoothed |"), std::string::npos) << e.markdown();
-  try {
-    OnlineEvaluation::summaries_from_json(nlohmann::json{{"classes", {"Re"}}, {"variants", {{{"figures", 1}}}}}, "bad.json");
-    FAIL() << "no error";
-  } catch (const InputError& x) {
-    EXPECT_NE(std::string(x.what()).find("bad.json: not an eval-online summary"), std::string::npos) << x.what();
-  }
+  std::string message = test::thrown_message([&] {
+    OnlineEvaluation::summaries_from_json(
+        nlohmann::json{{"classes", {"Re"}}, {"variants", {{{"figures", 1}}}}},
+        "bad.json");
+  });
+  EXPECT_NE(message.find("bad.json: not an eval-online summary"),
+            std::string::npos)
+      << message;
 }
 
 }  // namespace

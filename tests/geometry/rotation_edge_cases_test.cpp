@@ -10,6 +10,7 @@
 #include "midhmi/geometry/interpolation.hpp"
 #include "midhmi/geometry/so3.hpp"
 #include "midhmi_test.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi {
 namespace {
@@ -88,18 +89,11 @@ TEST(RotationEdgeCases, ConstructionRejectsNonFiniteAndZeroNorm) {
   EXPECT_THROW(Quatd::from_wxyz(0, 0, 0, 0), InputError);
   EXPECT_THROW(Quatd::from_wxyz(1e-300, 0, 0, 0), InputError);
   EXPECT_FALSE(Quatd::try_from_wxyz(0, 0, nan, 0).has_value());
-  try {
-    Quatd::from_wxyz(0, 0, 0, 0);
-    FAIL() << "no throw";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("zero norm"), std::string::npos) << e.what();
-  }
-  try {
-    Quatd::from_wxyz(1, nan, 0, 0);
-    FAIL() << "no throw";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
-  }
+  std::string message =
+      test::thrown_message([&] { Quatd::from_wxyz(0, 0, 0, 0); });
+  EXPECT_NE(message.find("zero norm"), std::string::npos) << message;
+  message = test::thrown_message([&] { Quatd::from_wxyz(1, nan, 0, 0); });
+  EXPECT_NE(message.find("non-finite"), std::string::npos) << message;
   // Non-unit input is normalised.
   const Quatd q = Quatd::from_wxyz(2, 0, 0, 2);
   EXPECT_NEAR(q.w(), std::sqrt(0.5), 3e-16);

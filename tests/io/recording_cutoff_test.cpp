@@ -21,6 +21,7 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi_test.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::io {
 namespace {
@@ -208,14 +209,11 @@ TEST(RecordingCutoff, KilledBeforeTheFirstFlushIsRefused) {
     s.add_emg(10);
     raise(SIGKILL);
   });
-  try {
-    read_recording(path);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), path.string() +
-                                         ": the file is open for writing elsewhere, or its writer died before its "
-                                         "first flush: it is not readable before it is closed");
-  }
+  EXPECT_EQ(test::thrown_message([&] { read_recording(path); }),
+            path.string() +
+                ": the file is open for writing elsewhere, or its writer died "
+                "before its "
+                "first flush: it is not readable before it is closed");
 }
 
 // The writer is killed from outside at a moment it does not choose, mostly
@@ -320,17 +318,15 @@ TEST(RecordingCutoff, TruncatedClosedFileIsRefusedWithTheFileNamed) {
   EXPECT_GT(out.refused, 20);
 
   write_prefix(path, dir / "cut.h5", 5000);
-  try {
-    read_recording(dir / "cut.h5");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind((dir / "cut.h5").string() +
-                                              ": cannot open the file: it is truncated or corrupt (HDF5: truncated "
-                                              "file: eof = 5000",
-                                          0),
-              0u)
-        << e.what();
-  }
+  std::string message =
+      test::thrown_message([&] { read_recording(dir / "cut.h5"); });
+  EXPECT_EQ(message.rfind((dir / "cut.h5").string() +
+                              ": cannot open the file: it is truncated or "
+                              "corrupt (HDF5: truncated "
+                              "file: eof = 5000",
+                          0),
+            0u)
+      << message;
 }
 
 TEST(RecordingCutoff, TruncatedKilledFileReadsAsAPrefixOrIsRefused) {
@@ -354,19 +350,12 @@ TEST(RecordingCutoff, NotAnHdf5File) {
   test::write_file(dir / "a.h5", "t,x\n0,1\n");
   test::write_file(dir / "empty.h5", "");
   for (const char* name : {"a.h5", "empty.h5"}) {
-    try {
-      read_recording(dir / name);
-      FAIL() << "no error";
-    } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()), (dir / name).string() + ": not an HDF5 file (no HDF5 signature)");
-    }
+    EXPECT_EQ(test::thrown_message([&] { read_recording(dir / name); }),
+              (dir / name).string() + ": not an HDF5 file (no HDF5 signature)");
   }
-  try {
-    read_recording(dir / "missing.h5");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "missing.h5").string() + ": cannot open file (no such file)");
-  }
+  EXPECT_EQ(test::thrown_message([&] { read_recording(dir / "missing.h5"); }),
+            (dir / "missing.h5").string() +
+                ": cannot open file (no such file)");
 }
 
 }  // namespace

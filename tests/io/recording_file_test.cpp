@@ -9,7 +9,6 @@
 #include <hdf5.h>
 
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <string>
 #include <tuple>
@@ -17,6 +16,7 @@
 
 #include "midhmi/core/error.hpp"
 #include "midhmi_test.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::io {
 namespace {
@@ -313,18 +313,12 @@ TEST(RecordingFile, RequireNamesTheMissingStreamAndWhatTheFileHas) {
   r.labels = LabelStream{};
   EXPECT_EQ(&require_emg(r, "session3.h5"), &*r.emg);
   EXPECT_EQ(&require_imu(r, "imu_hand", "session3.h5"), &*r.imu_hand);
-  try {
-    require_imu(r, "imu_forearm", "session3.h5");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "session3.h5: no stream 'imu_forearm' (the file has emg, imu_hand, labels)");
-  }
-  try {
-    require_truth(Recording{}, "x.h5");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "x.h5: no stream 'truth' (the file has no streams)");
-  }
+  EXPECT_EQ(test::thrown_message(
+                [&] { require_imu(r, "imu_forearm", "session3.h5"); }),
+            "session3.h5: no stream 'imu_forearm' (the file has emg, imu_hand, "
+            "labels)");
+  EXPECT_EQ(test::thrown_message([&] { require_truth(Recording{}, "x.h5"); }),
+            "x.h5: no stream 'truth' (the file has no streams)");
   EXPECT_THROW(require_force(r, "x.h5"), InputError);
   EXPECT_THROW(require_mocap(r, "x.h5"), InputError);
   EXPECT_THROW(require_imu(r, "imu_elbow", "x.h5"), ConfigError);
@@ -337,12 +331,8 @@ TEST(RecordingFile, WriteRecordingReplacesAFileAtomically) {
   // A bad recording is refused before anything is written: the old file stays.
   Recording bad = r;
   bad.force->value[3] = std::nan("");
-  try {
-    write_recording(dir / "s.h5", bad);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "s.h5").string() + ": stream 'force': value[3] is nan");
-  }
+  EXPECT_EQ(test::thrown_message([&] { write_recording(dir / "s.h5", bad); }),
+            (dir / "s.h5").string() + ": stream 'force': value[3] is nan");
   EXPECT_FALSE(std::filesystem::exists(dir / "s.h5.partial"));
   expect_same(r, read_recording(dir / "s.h5"));
   r.subject = "S04";
@@ -539,15 +529,6 @@ TEST(RecordingFile, StreamedDatasetsAreChunkedByAboutOneSecond) {
 
 // --- The writer's argument checks
 
-std::string config_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 TEST(RecordingWriter, RefusesMisuseWithConfigError) {
   test::TempDir dir("rec-misuse");
   const std::string src = (dir / "w.h5").string();
@@ -555,54 +536,64 @@ TEST(RecordingWriter, RefusesMisuseWithConfigError) {
   EXPECT_EQ(w.path(), dir / "w.h5");
   w.declare_emg(4, 1000.0, "2x2", 5.0);
   w.declare_imu("imu_hand", 400.0, GravityMode::included, true, false, false);
-  EXPECT_EQ(config_error([&] { w.declare_emg(4, 1000.0); }), src + ": declare_emg: stream 'emg' was already declared");
-  EXPECT_EQ(config_error([&] { w.declare_imu("imu_head", 100.0, GravityMode::included, true, true, true); }),
-            src + ": declare_imu: unknown IMU stream 'imu_head' (expected 'imu_hand' or 'imu_forearm')");
-  EXPECT_EQ(config_error([&] { w.append_force(std::vector<double>{1.0}, std::vector<double>{1.0}); }),
+  EXPECT_EQ(
+      test::thrown_message<ConfigError>([&] { w.declare_emg(4, 1000.0); }),
+      src + ": declare_emg: stream 'emg' was already declared");
+  EXPECT_EQ(test::thrown_message<ConfigError>([&] {
+              w.declare_imu("imu_head", 100.0, GravityMode::included, true,
+                            true, true);
+            }),
+            src + ": declare_imu: unknown IMU stream 'imu_head' (expected "
+                  "'imu_hand' or 'imu_forearm')");
+  EXPECT_EQ(test::thrown_message<ConfigError>([&] {
+              w.append_force(std::vector<double>{1.0},
+                             std::vector<double>{1.0});
+            }),
             src + ": append_force: stream 'force' was not declared");
   Rows<float> data(3, 4);
   data.setZero();
-  EXPECT_EQ(config_error([&] {
+  EXPECT_EQ(test::thrown_message<ConfigError>([&] {
               w.append_emg(std::vector<double>{1.0, 2.0}, data);
             }),
             src + ": append_emg: 2 timestamps but 3 rows of 'data'");
   Rows<float> wide(2, 5);
   wide.setZero();
-  EXPECT_EQ(config_error([&] {
+  EXPECT_EQ(test::thrown_message<ConfigError>([&] {
               w.append_emg(std::vector<double>{1.0, 2.0}, wide);
             }),
             src + ": append_emg: 'data' has 5 columns, expected 4");
   Rows<double> acc(1, 3), gyro(1, 3);
   acc.setZero();
   gyro.setZero();
-  EXPECT_EQ(config_error([&] { w.append_imu("imu_hand", std::vector<double>{1.0}, acc, gyro, Rows<double>()); }),
-            src + ": append_imu: stream 'imu_hand' was declared without 'gyro'");
+  EXPECT_EQ(test::thrown_message<ConfigError>([&] {
+              w.append_imu("imu_hand", std::vector<double>{1.0}, acc, gyro,
+                           Rows<double>());
+            }),
+            src +
+                ": append_imu: stream 'imu_hand' was declared without 'gyro'");
 
   // Samples that a reader would reject are refused as InputError, and nothing of the block is kept.
   Rows<float> ok(2, 4);
   ok << 1, 2, 3, 4, 5, 6, 7, 8;
   w.append_emg(std::vector<double>{0.5, 0.75}, ok);
-  try {
-    w.append_emg(std::vector<double>{1.0, 0.75}, ok);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), src + ": stream 'emg': t[3] = 0.75 does not increase (t[2] = 1)");
-  }
+  EXPECT_EQ(test::thrown_message([&] {
+              w.append_emg(std::vector<double>{1.0, 0.75}, ok);
+            }),
+            src + ": stream 'emg': t[3] = 0.75 does not increase (t[2] = 1)");
   Rows<float> nan = ok;
   nan(1, 2) = std::numeric_limits<float>::infinity();
-  try {
-    w.append_emg(std::vector<double>{1.0, 2.0}, nan);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), src + ": stream 'emg': data[3, 2] is inf");
-  }
+  EXPECT_EQ(test::thrown_message([&] {
+              w.append_emg(std::vector<double>{1.0, 2.0}, nan);
+            }),
+            src + ": stream 'emg': data[3, 2] is inf");
   w.flush();  // the file is now in SWMR mode
-  EXPECT_EQ(config_error([&] { w.declare_force(10.0); }),
-            src +
-                ": declare_force: declare every stream before the first write or flush (HDF5's SWMR mode "
-                "adds nothing to a file being streamed)");
+  EXPECT_EQ(test::thrown_message<ConfigError>([&] { w.declare_force(10.0); }),
+            src + ": declare_force: declare every stream before the first "
+                  "write or flush (HDF5's SWMR mode "
+                  "adds nothing to a file being streamed)");
   w.close();
-  EXPECT_EQ(config_error([&] { w.flush(); }), src + ": flush: the writer is closed");
+  EXPECT_EQ(test::thrown_message<ConfigError>([&] { w.flush(); }),
+            src + ": flush: the writer is closed");
   const Recording back = read_recording(dir / "w.h5");
   EXPECT_EQ(back.emg->t, (std::vector<double>{0.5, 0.75}));
   EXPECT_TRUE(back.emg->data == ok);
@@ -615,22 +606,17 @@ TEST(RecordingWriter, LabelsAreCheckedAsTheReaderChecksThem) {
   RecordingWriter w(dir / "w.h5", {});
   w.declare_labels({"Re", "CG"});
   const std::vector<double> a{1.0}, b{2.0};
-  try {
-    w.append_labels(a, b, std::vector<int>{2});
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), src + ": stream 'labels': gesture[0] = 2 is out of range of 'names' (2 names)");
-  }
-  try {
-    w.append_labels(b, a, std::vector<int>{1});
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), src + ": stream 'labels': t_start[0] = 2 > t_end[0] = 1");
-  }
+  EXPECT_EQ(
+      test::thrown_message([&] { w.append_labels(a, b, std::vector<int>{2}); }),
+      src + ": stream 'labels': gesture[0] = 2 is out of range of 'names' (2 "
+            "names)");
+  EXPECT_EQ(
+      test::thrown_message([&] { w.append_labels(b, a, std::vector<int>{1}); }),
+      src + ": stream 'labels': t_start[0] = 2 > t_end[0] = 1");
   w.append_labels(a, b, std::vector<int>{1});
   LabelStream other;
   other.names = {"X"};
-  EXPECT_EQ(config_error([&] { w.write_labels(other); }),
+  EXPECT_EQ(test::thrown_message<ConfigError>([&] { w.write_labels(other); }),
             src + ": write_labels: the labels were declared with other names");
   w.close();
   const Recording back = read_recording(dir / "w.h5");

@@ -9,6 +9,7 @@
 #include "midhmi/online/recording_player.hpp"
 #include "midhmi_test.hpp"
 #include "small_session.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::online {
 namespace {
@@ -226,12 +227,14 @@ TEST(SessionPlayback, ARecordingThatDoesNotFitTheModelIsRefusedByName) {
   io::Recording r = test::small_recording(0.5, 1);
   r.emg->data.conservativeResize(Eigen::NoChange, 6);
   Decoder d = Decoder::from_file(kModel);
-  try {
-    play_recording(d, r, [](const DecoderOutput&) {}, "s.h5");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("s.h5: stream 'emg' has 6 channels, the model reads 8"), std::string::npos) << e.what();
-  }
+  std::string message = test::thrown_message([&] {
+    play_recording(
+        d, r, [](const DecoderOutput &) {}, "s.h5");
+  });
+  EXPECT_NE(
+      message.find("s.h5: stream 'emg' has 6 channels, the model reads 8"),
+      std::string::npos)
+      << message;
 }
 
 TEST(Decoder, ResetStartsANewSessionThatDecodesLikeAFreshDecoder) {

@@ -10,6 +10,7 @@
 #include "midhmi/report/html.hpp"
 #include "midhmi/report/page.hpp"
 #include "report_fixture.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::report {
 namespace {
@@ -163,22 +164,19 @@ TEST(ReportPage, RefusesADecodingOfAnotherSession) {
   o.recording_name = "s1.h5";
   auto r = test::recording();
   r.labels->names = {"rest", "fist", "a", "b", "c", "d", "e", "f"};
-  try {
-    check_matches(r, test::decoded(), o);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("decoded.csv and s1.h5 do not match"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("(rest, fist"), std::string::npos) << e.what();
-  }
+  std::string message = midhmi::test::thrown_message(
+      [&] { check_matches(r, test::decoded(), o); });
+  EXPECT_NE(message.find("decoded.csv and s1.h5 do not match"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("(rest, fist"), std::string::npos) << message;
   auto shorter = test::recording();
   shorter.emg->t.resize(4000);
   shorter.emg->data.conservativeResize(4000, 64);
-  try {
-    check_matches(shorter, test::decoded(), o);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the windows run from 0.075 to"), std::string::npos) << e.what();
-  }
+  message = midhmi::test::thrown_message(
+      [&] { check_matches(shorter, test::decoded(), o); });
+  EXPECT_NE(message.find("the windows run from 0.075 to"), std::string::npos)
+      << message;
 }
 
 // The section of the page from `id`'s element to the next section.
@@ -214,12 +212,13 @@ TEST(ReportPage, TrajectoryPlotsDrawEveryComparedDecoding) {
 }
 
 TEST(ReportDecodedCsv, NamesAMissingColumnAndTheFile) {
-  try {
-    decoded_from_table(io::CsvTable::parse(test::decoded_csv(3, "grip_force"), "run7/decoded.csv"));
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("run7/decoded.csv: no column 'grip_force'"), std::string::npos) << e.what();
-  }
+  std::string message = midhmi::test::thrown_message([&] {
+    decoded_from_table(io::CsvTable::parse(test::decoded_csv(3, "grip_force"),
+                                           "run7/decoded.csv"));
+  });
+  EXPECT_NE(message.find("run7/decoded.csv: no column 'grip_force'"),
+            std::string::npos)
+      << message;
   EXPECT_THROW(decoded_from_table(io::CsvTable::parse("t,window,valid\n0.1,0,1\n", "x.csv")), InputError);
   // A class index beyond the p_<class> columns, with its line.
   std::string text = test::decoded_csv();
@@ -228,14 +227,13 @@ TEST(ReportDecodedCsv, NamesAMissingColumnAndTheFile) {
   std::size_t at = line2;
   for (int i = 0; i < 5; ++i) at = text.find(',', at) + 1;
   text.replace(at, text.find(',', at) - at, "9");
-  try {
-    decoded_from_table(io::CsvTable::parse(text, "d.csv"));
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("d.csv:2: column 'gesture': 9 is not a class index (the table has 8"),
-              std::string::npos)
-        << e.what();
-  }
+  message = midhmi::test::thrown_message(
+      [&] { decoded_from_table(io::CsvTable::parse(text, "d.csv")); });
+  EXPECT_NE(
+      message.find(
+          "d.csv:2: column 'gesture': 9 is not a class index (the table has 8"),
+      std::string::npos)
+      << message;
   const auto d = test::decoded();
   EXPECT_EQ(d.classes.size(), 8u);
   EXPECT_EQ(d.classes[1], "CG");

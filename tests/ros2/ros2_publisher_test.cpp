@@ -15,6 +15,7 @@
 #include "midhmi/online/ros2_names.hpp"
 #include "midhmi/online/ros2_standard_types.hpp"
 #include "ros2_test_dds.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::online {
 namespace {
@@ -334,12 +335,10 @@ namespace {
 
 TEST(Ros2PublisherTest, WithoutCycloneDdsTheSinkSaysItWasNotBuilt) {
   EXPECT_FALSE(ros2_available());
-  try {
-    Ros2Publisher p;
-    FAIL() << "constructed";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("ROS 2 support was not built"), std::string::npos) << e.what();
-  }
+  std::string message =
+      test::thrown_message<ConfigError>([&] { Ros2Publisher p; });
+  EXPECT_NE(message.find("ROS 2 support was not built"), std::string::npos)
+      << message;
   GTEST_SKIP() << "Cyclone DDS was not found when midhmi was configured: the DDS tests of test_ros2 are not built";
 }
 

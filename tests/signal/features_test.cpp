@@ -9,6 +9,7 @@
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/signal/features.hpp"
+#include "thrown_message.hpp"
 
 namespace midhmi::signal {
 namespace {
@@ -162,12 +163,8 @@ TEST(Features, RejectBadWindowsAndThresholds) {
   EXPECT_THROW(rms(Eigen::MatrixXd(0, 5)), InputError);
   Eigen::MatrixXd w = small_window();
   w(1, 3) = std::numeric_limits<double>::quiet_NaN();
-  try {
-    wl(w);
-    FAIL() << "no exception";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("channel 1, sample 3"), std::string::npos) << e.what();
-  }
+  std::string message = test::thrown_message([&] { wl(w); });
+  EXPECT_NE(message.find("channel 1, sample 3"), std::string::npos) << message;
   EXPECT_THROW(zc(small_window(), -1.0), ConfigError);
   EXPECT_THROW(ssc(small_window(), std::numeric_limits<double>::infinity()), ConfigError);
 }
