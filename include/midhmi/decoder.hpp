@@ -46,7 +46,16 @@ struct ModelMetadata;
 
 /// Runtime choices of a Decoder: debounce, force policy, limits, watchdog and the pose pipeline.
 struct DecoderOptions {
-  int debounce_windows = 3;                       ///< the paper's 3 consecutive windows
+  int debounce_windows = 3;                       ///< a change to or from rest: the paper's 3 consecutive windows
+  /// A change from a held grasp straight to another (decoder/debouncer.hpp):
+  /// a hand lets go before it takes another grasp, so such a change is more
+  /// often a confusion of two grasps than an intention. 20 windows (0.75 s
+  /// at the 37.5 ms step), except in the first `regrasp_onset_windows` of a
+  /// grasp (12, 0.45 s, while its force rises), were the best of those
+  /// measured on simulated people kept apart for the choice (docs/decoder.md);
+  /// set it to `debounce_windows` for the paper's debounce.
+  int regrasp_debounce_windows = 20;
+  int regrasp_onset_windows = 12;
   /// The gesture decision (the debounce's input) is the arg-max of the mean
   /// probabilities of this many windows (decoder/probability_average.hpp);
   /// 1: each window's own arg-max, the paper's.

@@ -20,6 +20,8 @@ namespace midhmi::cli {
 DecoderOptions decoder_options(const Args& args) {
   DecoderOptions o;
   o.debounce_windows = int(args.get_int("debounce"));
+  o.regrasp_debounce_windows = int(args.get_int("regrasp-debounce"));
+  o.regrasp_onset_windows = int(args.get_int("regrasp-onset"));
   o.probability_windows = int(args.get_int("probability-windows"));
   if (o.probability_windows < 1 || o.probability_windows > 64)
     throw UsageError("--probability-windows: " + std::to_string(o.probability_windows) + " is not 1 to 64 windows");
@@ -41,7 +43,13 @@ DecoderOptions decoder_options(const Args& args) {
 // and a program that links the Decoder start from the same choices.
 void add_decoder_options(Args& args) {
   const DecoderOptions d;
-  args.option("debounce", "N", "windows of the same prediction before a gesture changes", std::to_string(d.debounce_windows))
+  args.option("debounce", "N", "windows of the same prediction before the gesture changes to or from rest", std::to_string(d.debounce_windows))
+      .option("regrasp-debounce", "N",
+              "windows of the same prediction before the gesture changes from a held grasp straight to another (the paper's: "
+              "the --debounce value)",
+              std::to_string(d.regrasp_debounce_windows))
+      .option("regrasp-onset", "N", "windows after a grasp's onset during which a change to another grasp needs only --debounce",
+              std::to_string(d.regrasp_onset_windows))
       .option("probability-windows", "N", "the gesture decision is the arg-max of the mean probabilities of this many windows (1: each window's own)",
               std::to_string(d.probability_windows))
       .option("force-policy", "latch|settled|continuous|smoothed",

@@ -26,6 +26,10 @@ std::unique_ptr<StationarityDetector> pose_detector(models::Model<float>& model,
   return make_detector(d, imu_rate);
 }
 
+decoder::DebounceWindows debounce_windows(const DecoderOptions& o) {
+  return {.change = o.debounce_windows, .regrasp = o.regrasp_debounce_windows, .onset = o.regrasp_onset_windows};
+}
+
 signal::SessionAlignerConfig aligner_config(const models::Model<float>& model, const DecoderOptions& o, int channels, bool need_wrist) {
   const auto& meta = model.metadata();
   signal::SessionAlignerConfig c;
@@ -108,7 +112,7 @@ struct Decoder::Impl {
   double newest_t = -1e300;
 
   Impl(models::Model<float> m, const DecoderOptions& opt)
-      : model(std::move(m)), o(opt), debounce(opt.debounce_windows), latch(opt.force) {
+      : model(std::move(m)), o(opt), debounce(debounce_windows(opt)), latch(opt.force) {
     adf = model.adf();
     if (!adf) throw ConfigError(model.source() + ": the decoder needs a gesture network ('adf')");
     const auto& meta = model.metadata();
@@ -298,7 +302,7 @@ struct Decoder::Impl {
     aligner->reset();
     next_window_end = length;
     last_emg_t = last_hand_t = last_fore_t = -1e300;
-    debounce = decoder::Debouncer(o.debounce_windows);
+    debounce = decoder::Debouncer(debounce_windows(o));
     average.reset();
     latch = decoder::ForceCommand(o.force);
     for (models::McfNet<float>* net : mcf_by_class)

@@ -38,7 +38,11 @@ Option<DecoderOptions> force_field(std::string name, T decoder::ForcePolicyParam
 const OptionTable<DecoderOptions>& decoder_options() {
   using O = DecoderOptions;
   static const OptionTable<O> table = {
-      field("debounce_windows", &O::debounce_windows, "windows of the same prediction before the gesture changes"),
+      field("debounce_windows", &O::debounce_windows, "windows of the same prediction before the gesture changes to or from rest"),
+      field("regrasp_debounce_windows", &O::regrasp_debounce_windows,
+            "windows of the same prediction before the gesture changes from a held grasp straight to another"),
+      field("regrasp_onset_windows", &O::regrasp_onset_windows,
+            "windows after a grasp's onset during which a change to another grasp needs only debounce_windows"),
       field("probability_windows", &O::probability_windows, "the decision is the arg-max of the mean probabilities of this many windows"),
       {"force_policy",
        [](O& o, py::handle v) { o.force.policy = decoder::parse_force_policy(option_value<std::string>(v, "force_policy")); },

@@ -12,14 +12,48 @@ namespace midhmi::decoder {
 namespace {
 
 TEST(Debouncer, ChangesOnlyAfterThreeEqualPredictions) {
-  Debouncer d(3);
+  Debouncer d({.change = 3});
   const std::vector<int> in = {0, 2, 2, 1, 2, 2, 2, 2, 3, 3, 2, 3, 3, 3};
   const std::vector<int> want = {0, 0, 0, 0, 0, 0, 2, 2, 2, 2, 2, 2, 2, 3};
   for (std::size_t i = 0; i < in.size(); ++i) EXPECT_EQ(d.update(in[i]), want[i]) << "window " << i;
   d.reset();
   EXPECT_EQ(d.current(), 0);
-  Debouncer immediate(1);
+  Debouncer immediate({.change = 1});
   EXPECT_EQ(immediate.update(5), 5);
+}
+
+TEST(Debouncer, AChangeFromOneGraspToAnotherNeedsTheRegraspCount) {
+  Debouncer d({.change = 2, .regrasp = 4});
+  // Rest -> 1 after 2 windows; 1 -> 2 only after 4; a flicker of 3 windows of 2 is ignored;
+  // 2 -> rest after 2 again.
+  const std::vector<int> in = {1, 1, 2, 2, 2, 1, 2, 2, 2, 2, 0, 0};
+  const std::vector<int> want = {0, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 0};
+  for (std::size_t i = 0; i < in.size(); ++i) EXPECT_EQ(d.update(in[i]), want[i]) << "window " << i;
+  // A regrasp count below the change count is the change count (the paper's debounce).
+  Debouncer paper({.change = 3, .regrasp = 0});
+  for (int p : {1, 1, 1, 2, 2}) paper.update(p);
+  EXPECT_EQ(paper.update(2), 2);
+  // In the onset windows after a change from rest a correction takes the change count:
+  // rest -> 1 (2 windows), 1 -> 2 within the first 3 windows of the grasp after 2; once the grasp is
+  // held (3 windows after its onset), 2 -> 3 needs 4 again.
+  Debouncer onset({.change = 2, .regrasp = 4, .onset = 3});
+  const std::vector<int> in2 = {1, 1, 2, 2, 3, 3, 3, 3};
+  const std::vector<int> want2 = {0, 1, 1, 2, 2, 2, 2, 3};
+  for (std::size_t i = 0; i < in2.size(); ++i) EXPECT_EQ(onset.update(in2[i]), want2[i]) << "onset window " << i;
+  // The onset windows begin again at each grasp, and after reset.
+  for (int p : {0, 0, 1, 1}) onset.update(p);
+  EXPECT_EQ(onset.current(), 1);
+  onset.update(2);
+  EXPECT_EQ(onset.update(2), 2);
+  onset.reset();
+  for (int p : {1, 1, 1, 1}) onset.update(p);
+  onset.update(2);
+  EXPECT_EQ(onset.update(2), 1) << "held past the onset windows: 4 windows needed";
+  // Rest as another class index.
+  Debouncer rest7({.change = 1, .regrasp = 3}, 7);
+  EXPECT_EQ(rest7.update(1), 1);
+  EXPECT_EQ(rest7.update(2), 1);
+  EXPECT_EQ(rest7.update(7), 7);
 }
 
 TEST(ForceCommand, TheLatchAveragesTheFirstWindowsThenHolds) {
