@@ -55,7 +55,7 @@ struct DecoderOptions {
   /// measured on simulated people kept apart for the choice (docs/decoder.md);
   /// set it to `debounce_windows` for the paper's debounce.
   int regrasp_debounce_windows = 20;
-  int regrasp_onset_windows = 12;
+  int regrasp_onset_windows = 12;  ///< a grasp's first windows, in which a change to another grasp needs only `debounce_windows`
   /// The gesture decision (the debounce's input) is the arg-max of the mean
   /// probabilities of this many windows (decoder/probability_average.hpp);
   /// 1: each window's own arg-max, the paper's.
