@@ -61,7 +61,7 @@ struct DecoderOptions {
   /// 1: each window's own arg-max, the paper's.
   int probability_windows = 1;
   /// What the grip command does with MCF-Net's estimates (decoder/force_policy.hpp).
-  /// Smoothed by default: as close to the force as the estimate, a fifth of
+  /// Smoothed by default: as close to the force as the estimate, 40 % of
   /// the continuous command's jerk (docs/evaluation.md); the paper's latch
   /// is `ForcePolicy::latch`.
   decoder::ForcePolicyParams force;

@@ -51,7 +51,11 @@ struct ForcePolicyParams {
   int settle_windows = 4;         ///< settled: the last estimates that must agree (at most kMaxSettleWindows)
   double settle_band_n = 1.0;     ///< settled: how far apart they may be (max - min, newtons)
   int settle_max_windows = 27;    ///< settled: the longest wait before holding anyway (about 1 s of 37.5 ms steps)
-  double smoothing_windows = 4;   ///< smoothed: the moving average's time constant, in windows
+  /// smoothed: the moving average's time constant, in windows. 2 (75 ms at
+  /// the 37.5 ms step) keeps the command's R2 per grasp within 0.02 of the
+  /// estimate's at 40 % of the continuous command's jerk; 4 trailed it by up
+  /// to 0.09 at 18 % (docs/evaluation.md).
+  double smoothing_windows = 2;
 };
 
 /// The grip force command of one session, N, window by window.
