@@ -1,6 +1,5 @@
 #include "midhmi/train/baselines.hpp"
 
-
 #include "midhmi/core/error.hpp"
 #include "midhmi/signal/classifiers/make_classifier.hpp"
 #include "midhmi/signal/classifiers/standardised_classifier.hpp"

@@ -72,7 +72,7 @@ std::pair<StationaritySamples, StationaritySamples> split_tail(const Stationarit
 // bit from another folder).
 json file_names(const std::vector<std::string>& sources) {
   json out = json::array();
-  for (const auto& s : sources) out.push_back(std::filesystem::path(s).filename().string());
+  for (const auto& s : sources) out.push_back(recording_key(s));
   return out;
 }
 
@@ -80,7 +80,6 @@ json network_json(const NetworkReport& r, const std::string& metric) {
   return {{"best_epoch", r.best_epoch + 1}, {"validation_" + metric, r.best_val_metric}, {"train_items", r.train_items},
           {"validation_items", r.val_items}};
 }
-
 
 json gesture_metrics(AdfNetTrain<float>& net, const Dataset& d, const std::vector<SessionData>& split) {
   const auto windows = all_windows(split);
@@ -578,7 +577,7 @@ TrainedModel train_stationarity_model(const std::vector<io::ImuCsv>& train, cons
   out.zupt = std::make_unique<StationarityMlpTrain<float>>(seeds.next());
   const NetworkReport rep = train_mlp(*out.zupt, tr, &val, c.mlp, pool, seeds.next(), progress);
   json sources = json::array();
-  for (const auto& t : train) sources.push_back(std::filesystem::path(t.source).filename().string());
+  for (const auto& t : train) sources.push_back(recording_key(t.source));
   json net = network_json(rep, "CA");
   net["labels"] = tr.label_source;
   out.metadata.networks["zupt"] = {{"type", "stationarity_mlp"}};

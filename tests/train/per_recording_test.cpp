@@ -13,7 +13,7 @@ TEST(PerRecording, RecordingsAreListedByFileName) {
   EXPECT_EQ(recording_key("Male1/Test0"), "Test0");
 }
 
-TEST(PerRecording, EachRecordingsCaIsOverItsOwnWindowsInOrderOfAppearance) {
+TEST(PerRecording, EachRecordingsCaIsOverItsOwnWindows) {
   SessionData b, a;
   b.source = "/tmp/x/b.h5";
   a.source = "/tmp/y/a.h5";
