@@ -8,8 +8,8 @@
 //   decoder.push_forearm_imu(t, quat);                 // 400 Hz
 //   while (decoder.poll(out)) send(out);               // one output per window step
 //
-// Per window: ADF-Net's gesture probabilities and arg-max, the debounced
-// gesture, MCF-Net's force for the current grasp (its LSTM reset at each
+// Per window: ADF-Net's gesture probabilities and arg-max, the decided
+// gesture (by evidence over the grasp, or the paper's debounce), MCF-Net's force for the current grasp (its LSTM reset at each
 // transition; latched or continuous), the hand pose (Soft-ZUPT or the
 // ZUPT-EKF at the IMU rate), and the command p_Rc(t+1) = p_R(t) + delta_p_H(t),
 // W_q_Rc(t+1) = W_q_H(t). Bad samples are rejected, counted and reported
@@ -33,6 +33,7 @@
 
 #include "midhmi/core/imu.hpp"
 #include "midhmi/decoder/force_policy.hpp"
+#include "midhmi/decoder/gesture_policy.hpp"
 #include "midhmi/geometry/quaternion.hpp"
 #include "midhmi/pose/pose_kinds.hpp"
 
@@ -46,7 +47,19 @@ struct ModelMetadata;
 
 /// Runtime choices of a Decoder: debounce, force policy, limits, watchdog and the pose pipeline.
 struct DecoderOptions {
-  int debounce_windows = 3;                       ///< a change to or from rest: the paper's 3 consecutive windows
+  /// How each window's gesture probabilities become the commanded gesture
+  /// (decoder/gesture_policy.hpp). By evidence by default: the grasp held
+  /// is the most likely over the whole hold, which gave the highest
+  /// accuracy and grasp success measured on simulated people kept apart
+  /// for the choice (docs/decoder.md); the paper's arg-max and debounce is
+  /// `GesturePolicy::debounce`.
+  decoder::GesturePolicy gesture_policy = decoder::GesturePolicy::evidence;
+  int debounce_windows = 3;                       ///< a change to or from rest: the paper's 3 consecutive windows (both policies)
+  /// evidence: consecutive windows leaning to another grasp after which a
+  /// held grasp is decided anew from them (80, 3 s at the 37.5 ms step:
+  /// shorter ones broke more holds than they mended); 0: never.
+  int evidence_restart_windows = 80;
+  // debounce: the counts below, and the probability average.
   /// A change from a held grasp straight to another (decoder/debouncer.hpp):
   /// a hand lets go before it takes another grasp, so such a change is more
   /// often a confusion of two grasps than an intention. 20 windows (0.75 s
@@ -139,7 +152,7 @@ struct DecoderOutput {
   std::uint32_t flags = 0;
   Eigen::VectorXf probabilities;   ///< softmax of ADF-Net's logits, one per class
   int predicted = -1;              ///< arg-max of this window
-  int gesture = 0;                 ///< after the debounce: an index into Decoder::class_names()
+  int gesture = 0;                 ///< the decided gesture (evidence or debounce): an index into Decoder::class_names()
   /// The networks ran on this window's inputs: `probabilities`, `predicted`
   /// and `force_estimate` are this window's (false for a window with a gap,
   /// and for a hold). The gesture and grip parts of the command are good

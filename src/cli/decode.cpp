@@ -19,7 +19,10 @@ namespace midhmi::cli {
 
 DecoderOptions decoder_options(const Args& args) {
   DecoderOptions o;
+  o.gesture_policy = decoder::parse_gesture_policy(args.get_choice("gesture-policy", {"evidence", "debounce"}));
   o.debounce_windows = int(args.get_int("debounce"));
+  o.evidence_restart_windows = int(args.get_int("evidence-restart"));
+  if (o.evidence_restart_windows < 0) throw UsageError("--evidence-restart must be 0 (never) or more windows");
   o.regrasp_debounce_windows = int(args.get_int("regrasp-debounce"));
   o.regrasp_onset_windows = int(args.get_int("regrasp-onset"));
   o.probability_windows = int(args.get_int("probability-windows"));
@@ -43,14 +46,20 @@ DecoderOptions decoder_options(const Args& args) {
 // and a program that links the Decoder start from the same choices.
 void add_decoder_options(Args& args) {
   const DecoderOptions d;
-  args.option("debounce", "N", "windows of the same prediction before the gesture changes to or from rest", std::to_string(d.debounce_windows))
+  args.option("gesture-policy", "evidence|debounce",
+              "the gesture: the grasp with the most evidence since the grasp began, or the paper's debounced arg-max (docs/decoder.md)",
+              std::string(decoder::to_string(d.gesture_policy)))
+      .option("debounce", "N", "windows of the same prediction before the gesture changes to or from rest", std::to_string(d.debounce_windows))
+      .option("evidence-restart", "N",
+              "evidence: windows leaning to another grasp after which a held grasp is decided anew (0: never)",
+              std::to_string(d.evidence_restart_windows))
       .option("regrasp-debounce", "N",
-              "windows of the same prediction before the gesture changes from a held grasp straight to another (the paper's: "
-              "the --debounce value)",
+              "debounce: windows of the same prediction before the gesture changes from a held grasp straight to another (the "
+              "paper's: the --debounce value)",
               std::to_string(d.regrasp_debounce_windows))
-      .option("regrasp-onset", "N", "windows after a grasp's onset during which a change to another grasp needs only --debounce",
+      .option("regrasp-onset", "N", "debounce: windows after a grasp's onset during which a change to another grasp needs only --debounce",
               std::to_string(d.regrasp_onset_windows))
-      .option("probability-windows", "N", "the gesture decision is the arg-max of the mean probabilities of this many windows (1: each window's own)",
+      .option("probability-windows", "N", "debounce: the decision is the arg-max of the mean probabilities of this many windows (1: each window's own)",
               std::to_string(d.probability_windows))
       .option("force-policy", "latch|settled|continuous|smoothed",
               "the grip command: the paper's latch (the first windows' mean, held), the settled estimate held, every estimate, or "

@@ -80,11 +80,11 @@ void print_table(std::ostream& os, const eval::DecodeMetrics& m, const std::vect
                  const std::vector<double>& cost_us, double step_s, const std::string& estimator,
                  const std::string& other_estimator, const eval::DecodeMetrics& other) {
   os << "\n## Gestures (" << m.labelled_windows << " labelled windows)\n\n"
-     << "| CA, arg-max of each window | CA, after the " << "debounce | transitions caught | median delay |\n"
+     << "| CA, arg-max of each window | CA, the decided gesture | transitions caught | median delay |\n"
      << "|---:|---:|---:|---:|\n"
      << "| " << pct(m.ca_raw) << " | " << pct(m.ca_debounced) << " | " << (m.transitions - m.missed_transitions) << " / "
      << m.transitions << " | " << num(1000 * m.median_delay_s, "%.0f ms") << " |\n";
-  os << "\n## Grasps: online success (debounced gesture within " << num(m.grasp_onset_s, "%.1f")
+  os << "\n## Grasps: online success (decided gesture within " << num(m.grasp_onset_s, "%.1f")
      << " s of the onset, held to the release), and force\n\n"
      << "| grasp | success | grip command R2 | grip command RMSE | estimate R2 | estimate RMSE |\n|---|---:|---:|---:|---:|---:|\n";
   int attempts = 0, successes = 0;

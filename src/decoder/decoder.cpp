@@ -6,6 +6,7 @@
 
 #include "midhmi/core/ring_buffer.hpp"
 #include "midhmi/decoder/debouncer.hpp"
+#include "midhmi/decoder/grasp_evidence.hpp"
 #include "midhmi/decoder/probability_average.hpp"
 #include "midhmi/models/model_file.hpp"
 #include "midhmi/pose/pose_factory.hpp"
@@ -28,6 +29,10 @@ std::unique_ptr<StationarityDetector> pose_detector(models::Model<float>& model,
 
 decoder::DebounceWindows debounce_windows(const DecoderOptions& o) {
   return {.change = o.debounce_windows, .regrasp = o.regrasp_debounce_windows, .onset = o.regrasp_onset_windows};
+}
+
+decoder::EvidenceWindows evidence_windows(const DecoderOptions& o) {
+  return {.change = o.debounce_windows, .restart = o.evidence_restart_windows};
 }
 
 signal::SessionAlignerConfig aligner_config(const models::Model<float>& model, const DecoderOptions& o, int channels, bool need_wrist) {
@@ -93,6 +98,7 @@ struct Decoder::Impl {
   nn::Vec<float> logits;
   decoder::Debouncer debounce;
   decoder::ProbabilityAverage average;
+  decoder::GraspEvidence evidence;
   decoder::ForceCommand latch;
   double force_estimate = 0;
 
@@ -136,6 +142,7 @@ struct Decoder::Impl {
     wrist_window.resize(4, length);
     logits.resize(Eigen::Index(classes.size()));
     average = decoder::ProbabilityAverage(int(classes.size()), o.probability_windows);
+    evidence = decoder::GraspEvidence(int(classes.size()), evidence_windows(o));
     adf->prepare(length);
     next_window_end = length;
 
@@ -203,14 +210,8 @@ struct Decoder::Impl {
       Eigen::Index arg = 0;
       logits.maxCoeff(&arg);
       out.predicted = int(arg);
-      int decision = out.predicted;
-      if (average.windows() > 1) {
-        Eigen::Index mean_arg = 0;
-        average.update(out.probabilities).maxCoeff(&mean_arg);
-        decision = int(mean_arg);
-      }
-      const int before = debounce.current();
-      const int g = debounce.update(decision);
+      const int before = gesture();
+      const int g = decide(out);
       if (g != before) {
         latch.transition();
         if (models::McfNet<float>* net = mcf_by_class[std::size_t(g)]) net->reset_state();
@@ -227,11 +228,24 @@ struct Decoder::Impl {
       out.probabilities.setConstant(0.0f);
       out.predicted = -1;
     }
-    out.gesture = debounce.current();
+    out.gesture = gesture();
     out.force_estimate = force_estimate;
     out.grip_force = last_grip;  // held on an invalid window
     fill_command(out, t);
     out.valid = out.flags == 0;
+  }
+
+  // The commanded gesture, and the decision of this window (its logits and probabilities).
+  int gesture() const noexcept { return o.gesture_policy == decoder::GesturePolicy::evidence ? evidence.current() : debounce.current(); }
+  int decide(const DecoderOutput& out) noexcept {
+    if (o.gesture_policy == decoder::GesturePolicy::evidence) return evidence.update(logits);
+    int decision = out.predicted;
+    if (average.windows() > 1) {
+      Eigen::Index mean_arg = 0;
+      average.update(out.probabilities).maxCoeff(&mean_arg);
+      decision = int(mean_arg);
+    }
+    return debounce.update(decision);
   }
 
   void fill_command(DecoderOutput& out, double t) noexcept {
@@ -289,7 +303,7 @@ struct Decoder::Impl {
     out.flags = kEmgSilent;
     out.probabilities.setConstant(0.0f);
     out.predicted = -1;
-    out.gesture = debounce.current();
+    out.gesture = gesture();
     out.gesture_valid = false;
     out.force_estimate = force_estimate;
     out.grip_force = last_grip;
@@ -304,6 +318,7 @@ struct Decoder::Impl {
     last_emg_t = last_hand_t = last_fore_t = -1e300;
     debounce = decoder::Debouncer(debounce_windows(o));
     average.reset();
+    evidence.reset();
     latch = decoder::ForceCommand(o.force);
     for (models::McfNet<float>* net : mcf_by_class)
       if (net) net->reset_state();

@@ -38,12 +38,18 @@ Option<DecoderOptions> force_field(std::string name, T decoder::ForcePolicyParam
 const OptionTable<DecoderOptions>& decoder_options() {
   using O = DecoderOptions;
   static const OptionTable<O> table = {
+      {"gesture_policy",
+       [](O& o, py::handle v) { o.gesture_policy = decoder::parse_gesture_policy(option_value<std::string>(v, "gesture_policy")); },
+       [](const O& o) { return py::cast(std::string(decoder::to_string(o.gesture_policy))); },
+       "the gesture: 'evidence' (the grasp most likely since the grasp began) or 'debounce' (the paper's) (docs/decoder.md)"},
       field("debounce_windows", &O::debounce_windows, "windows of the same prediction before the gesture changes to or from rest"),
+      field("evidence_restart_windows", &O::evidence_restart_windows,
+            "evidence: windows leaning to another grasp after which a held grasp is decided anew (0: never)"),
       field("regrasp_debounce_windows", &O::regrasp_debounce_windows,
-            "windows of the same prediction before the gesture changes from a held grasp straight to another"),
+            "debounce: windows of the same prediction before the gesture changes from a held grasp straight to another"),
       field("regrasp_onset_windows", &O::regrasp_onset_windows,
-            "windows after a grasp's onset during which a change to another grasp needs only debounce_windows"),
-      field("probability_windows", &O::probability_windows, "the decision is the arg-max of the mean probabilities of this many windows"),
+            "debounce: windows after a grasp's onset during which a change to another grasp needs only debounce_windows"),
+      field("probability_windows", &O::probability_windows, "debounce: the decision is the arg-max of the mean probabilities of this many windows"),
       {"force_policy",
        [](O& o, py::handle v) { o.force.policy = decoder::parse_force_policy(option_value<std::string>(v, "force_policy")); },
        [](const O& o) { return py::cast(std::string(decoder::to_string(o.force.policy))); },
@@ -299,7 +305,7 @@ void bind_decoder(py::module_& m) {
       .def_property_readonly("probabilities", [](const DecoderOutput& o) { return eigen_array(o.probabilities); },
                              "ADF-Net's softmax, one per class (float32)")
       .def_readonly("predicted", &DecoderOutput::predicted, "arg-max of this window (an index into class_names)")
-      .def_readonly("gesture", &DecoderOutput::gesture, "after the debounce (an index into class_names)")
+      .def_readonly("gesture", &DecoderOutput::gesture, "the decided gesture (an index into class_names)")
       .def_readonly("gesture_valid", &DecoderOutput::gesture_valid, "the gesture and grip come from this window (False: held over a gap)")
       .def_readonly("force_estimate", &DecoderOutput::force_estimate, "MCF-Net's estimate this window, N")
       .def_readonly("grip_force", &DecoderOutput::grip_force, "the force command after the policy, N")

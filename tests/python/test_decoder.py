@@ -153,8 +153,11 @@ def test_bad_arrays_raise_naming_the_argument(myo_sessions, call, message):
 def test_options_are_the_decoder_options(myo_sessions, tmp_path):
     model = default_model(8)
     assert midhmi.DECODER_OPTIONS["debounce_windows"] == 3 and midhmi.DECODER_OPTIONS["pose_detector"] is None
-    with pytest.raises(midhmi.ConfigError, match="unknown option 'debounce' \\(known: debounce_windows, "):
+    assert midhmi.DECODER_OPTIONS["gesture_policy"] == "evidence"
+    with pytest.raises(midhmi.ConfigError, match="unknown option 'debounce' \\(known: gesture_policy, debounce_windows, "):
         midhmi.Decoder(model, debounce=5)
+    with pytest.raises(midhmi.ConfigError, match="unknown gesture policy 'vote' \\(expected debounce or evidence\\)"):
+        midhmi.Decoder(model, gesture_policy="vote")
     with pytest.raises(midhmi.ConfigError, match="unknown position estimator 'kalman' \\(expected soft-zupt, naive or ekf\\)"):
         midhmi.Decoder(model, pose_estimator="kalman")
     with pytest.raises(midhmi.ConfigError, match="option 'debounce_windows' is a str, expected int"):
@@ -164,8 +167,9 @@ def test_options_are_the_decoder_options(myo_sessions, tmp_path):
     # Options change what is decoded as they change `midhmi decode`'s.
     recording = myo_sessions[3]
     run_cli("decode", "--model", model, "--recording", recording, "--out", tmp_path / "cli.csv", "--debounce", 6,
-            "--force-policy", "continuous", "--q-offset", "0.7071067811865476,0,0,0.7071067811865476")
-    d = midhmi.Decoder.from_file(model, debounce_windows=6, force_policy="continuous", q_offset=[1.0, 0, 0, 1.0])
+            "--force-policy", "continuous", "--gesture-policy", "debounce", "--q-offset", "0.7071067811865476,0,0,0.7071067811865476")
+    d = midhmi.Decoder.from_file(model, debounce_windows=6, force_policy="continuous", gesture_policy="debounce",
+                                 q_offset=[1.0, 0, 0, 1.0])
     # The default estimator is the EKF: its last bits may differ, as above.
     assert_equals_cli_csv(d.decode(recording), d.columns, tmp_path / "cli.csv", units=1)
 
