@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
 
 #include "allocation_counter.hpp"
+#include "midhmi/decoder/debouncer.hpp"
+#include "midhmi/decoder/grasp_evidence.hpp"
 #include "midhmi/geometry/so3.hpp"
 #include "midhmi/models/model_file.hpp"
 #include "midhmi/signal/aligned_session.hpp"
@@ -74,6 +77,38 @@ TEST(Decoder, ComputesExactlyWhatTheOfflinePipelineComputes) {
   EXPECT_GT(valid, 480);  // all but the few at the very start and end
   EXPECT_EQ(d.stats().emg_samples, 4000);
   EXPECT_EQ(d.stats().rejected_emg, 0);
+}
+
+// The gesture is the policy's decision over the windows' outputs: the
+// evidence over each window's log-probabilities (its logits less one
+// constant), or the debounce of each window's arg-max; an invalid window
+// leaves the decision as it was.
+TEST(Decoder, TheGestureIsThePolicysDecisionOverTheWindows) {
+  const io::Recording r = test::small_recording(2.0, 1);
+  DecoderOptions evidence_options;
+  evidence_options.evidence_restart_windows = 5;
+  DecoderOptions debounce_options;
+  debounce_options.gesture_policy = decoder::GesturePolicy::debounce;
+  Decoder by_evidence = Decoder::from_file(kModel, evidence_options), by_debounce = Decoder::from_file(kModel, debounce_options);
+  const auto evidence_out = decode_all(by_evidence, r), debounce_out = decode_all(by_debounce, r);
+  ASSERT_EQ(evidence_out.size(), debounce_out.size());
+  decoder::GraspEvidence evidence(8, {.change = 3, .restart = 5});
+  decoder::Debouncer debounce({.change = 3, .regrasp = 20, .onset = 12});
+  std::set<int> gestures;
+  int apart = 0;
+  for (std::size_t i = 0; i < evidence_out.size(); ++i) {
+    const DecoderOutput& e = evidence_out[i];
+    if (e.gesture_valid) {
+      evidence.update(e.probabilities.array().log().matrix());
+      debounce.update(debounce_out[i].predicted);
+    }
+    EXPECT_EQ(e.gesture, evidence.current()) << "window " << i;
+    EXPECT_EQ(debounce_out[i].gesture, debounce.current()) << "window " << i;
+    gestures.insert(e.gesture);
+    apart += e.gesture != debounce_out[i].gesture;
+  }
+  EXPECT_GE(gestures.size(), 2u) << "the session decides more than one gesture";
+  EXPECT_GT(apart, 0) << "the two policies decide differently somewhere, so each comparison tells them apart";
 }
 
 TEST(Decoder, HoldsPositionAndGripWhenAStreamStops) {
