@@ -11,22 +11,23 @@ midhmi="$build/midhmi"
 data="$build/default-model-data"
 mkdir -p "$out"
 
-# 64-channel armband: forty-five simulated people, two sessions each, 10 s
-# grasps; forty people train, four validate and one tests, so that the
+# 64-channel armband: sixty-five simulated people, two sessions each, 10 s
+# grasps; sixty people train, four validate and one tests, so that the
 # validation and test figures are those of people the model never saw
 # (the default is used on new people: docs/models.md). The windows are
 # augmented with the armband turned by up to one electrode and per-channel
 # gains. On ten unseen people, more training people lifted the arg-max CA
-# from 80.9 % (ten people) to 86.2 % (twenty) and 90.4 % (forty); four
-# validation people pick the epoch more surely than one (docs/evaluation.md).
-"$midhmi" simulate --out "$data/midhmi" --profile midhmi --subjects 45 --sessions 2 --grasp-s 10 --rest-s 3 --seed 101 --quiet
+# from 80.9 % (ten people) to 86.2 % (twenty), 90.4 % (forty) and 92.1 %
+# (sixty, in a run of the gesture network alone); four validation people
+# pick the epoch more surely than one (docs/evaluation.md).
+"$midhmi" simulate --out "$data/midhmi" --profile midhmi --subjects 65 --sessions 2 --grasp-s 10 --rest-s 3 --seed 101 --quiet
 sessions() {  # the two sessions of each person, comma-separated
   local list=""
   for s in "$@"; do list+="${list:+,}$data/midhmi/S${s}_session1.h5,$data/midhmi/S${s}_session2.h5"; done
   echo "$list"
 }
-"$midhmi" train --train $(sessions $(seq -f %02g 1 40)) --val $(sessions 41 42 43 44) \
-  --test $(sessions 45) --out "$out/default-midhmi.safetensors" --metrics "$out/default-midhmi.metrics.json" \
+"$midhmi" train --train $(sessions $(seq -f %02g 1 60)) --val $(sessions 61 62 63 64) \
+  --test $(sessions 65) --out "$out/default-midhmi.safetensors" --metrics "$out/default-midhmi.metrics.json" \
   --fe-blocks 1 --lstm-hidden 32 --epochs 6 --force-epochs 8 --zupt-epochs 10 \
   --augment-gain 0.3 --augment-electrode-shift 1 --seed 1 --threads 2
 
