@@ -107,5 +107,20 @@ TEST(DecodeCli, ARecordingThatDoesNotFitTheModelIsNamed) {
   EXPECT_FALSE(std::filesystem::exists(dir / "d.csv"));
 }
 
+TEST(DecodeCli, BadGestureOptionsAreNamed) {
+  test::TempDir dir("decode-options");
+  io::write_recording(dir / "r.h5", recording());
+  const std::string common = "decode --model " + (test::fixtures_dir() / "model_small.safetensors").string() + " --recording " +
+                             (dir / "r.h5").string() + " --out " + (dir / "d.csv").string();
+  const auto policy = test::run_cli(common + " --gesture-policy vote");
+  EXPECT_EQ(policy.exit_code, 2);
+  EXPECT_NE(policy.err.find("vote"), std::string::npos) << policy.err;
+  EXPECT_NE(policy.err.find("evidence"), std::string::npos) << policy.err;
+  const auto restart = test::run_cli(common + " --evidence-restart -1");
+  EXPECT_EQ(restart.exit_code, 2);
+  EXPECT_NE(restart.err.find("--evidence-restart must be 0 (never) or more windows"), std::string::npos) << restart.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "d.csv"));
+}
+
 }  // namespace
 }  // namespace midhmi
