@@ -92,8 +92,10 @@ TEST(Decoder, TheGestureIsThePolicysDecisionOverTheWindows) {
   Decoder by_evidence = Decoder::from_file(kModel, evidence_options), by_debounce = Decoder::from_file(kModel, debounce_options);
   const auto evidence_out = decode_all(by_evidence, r), debounce_out = decode_all(by_debounce, r);
   ASSERT_EQ(evidence_out.size(), debounce_out.size());
-  decoder::GraspEvidence evidence(8, {.change = 3, .restart = 5});
-  decoder::Debouncer debounce({.change = 3, .regrasp = 20, .onset = 12});
+  decoder::GraspEvidence evidence(8, {.change = evidence_options.debounce_windows, .restart = evidence_options.evidence_restart_windows});
+  decoder::Debouncer debounce({.change = debounce_options.debounce_windows,
+                               .regrasp = debounce_options.regrasp_debounce_windows,
+                               .onset = debounce_options.regrasp_onset_windows});
   std::set<int> gestures;
   int apart = 0;
   for (std::size_t i = 0; i < evidence_out.size(); ++i) {

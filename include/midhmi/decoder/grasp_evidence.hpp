@@ -60,9 +60,8 @@ class GraspEvidence {
     }
     if (current_ == 0) return current_;
     held_ += grasp;
-    held_.array() -= held_.maxCoeff();  // only differences count: keep the sums bounded
     Eigen::Index held = 0, own = 0;
-    held_.maxCoeff(&held);
+    held_.array() -= held_.maxCoeff(&held);  // only differences count: keep the sums bounded
     grasp.maxCoeff(&own);
     if (grasping && own != held) {
       leaning_ += grasp;
