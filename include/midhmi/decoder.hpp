@@ -59,6 +59,11 @@ struct DecoderOptions {
   /// held grasp is decided anew from them (80, 3 s at the 37.5 ms step:
   /// shorter ones broke more holds than they mended); 0: never.
   int evidence_restart_windows = 80;
+  /// evidence: nats by which another grasp's summed log-probability must
+  /// exceed the held grasp's before the decision turns to it (4: a
+  /// likelihood ratio of about 55; with none, a hold's first windows
+  /// flickered between neighbouring grasps, docs/decoder.md); 0: none.
+  double evidence_margin = 4.0;
   // debounce: the counts below, and the probability average.
   /// A change from a held grasp straight to another (decoder/debouncer.hpp):
   /// a hand lets go before it takes another grasp, so such a change is more

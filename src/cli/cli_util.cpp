@@ -34,14 +34,23 @@ OutputFile::OutputFile(const std::string& path) {
     return;
   }
   path_ = path;
-  temp_ = path_;
-  temp_ += ".partial";
-  file_.open(temp_, std::ios::binary | std::ios::trunc);
+  // A device or a pipe (/dev/null, a FIFO a reader waits on) is written as
+  // it is: renaming a temporary file onto it would replace it.
+  std::error_code ec;
+  const auto st = std::filesystem::status(path_, ec);
+  direct_ = !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) && !std::filesystem::is_directory(st);
+  if (direct_) {
+    file_.open(path_, std::ios::binary);
+  } else {
+    temp_ = path_;
+    temp_ += ".partial";
+    file_.open(temp_, std::ios::binary | std::ios::trunc);
+  }
   if (!file_) throw Error(path + ": cannot open for writing");
 }
 
 OutputFile::~OutputFile() {
-  if (!to_stdout_ && !committed_) {
+  if (!to_stdout_ && !direct_ && !committed_) {
     file_.close();
     std::error_code ec;
     std::filesystem::remove(temp_, ec);
@@ -55,7 +64,7 @@ void OutputFile::commit() {
   }
   file_.close();
   if (!file_) throw Error(path_.string() + ": write failed");
-  std::filesystem::rename(temp_, path_);
+  if (!direct_) std::filesystem::rename(temp_, path_);
   committed_ = true;
 }
 

@@ -26,7 +26,8 @@ Quatd parse_quaternion(const std::string& text, const std::string& what);
 
 /// An output file written to a temporary name and renamed on commit(), so
 /// that a failed run never leaves a partial file behind under the real
-/// name. "-" writes to stdout.
+/// name. "-" writes to stdout; a device or a pipe (`/dev/null`, a FIFO) is
+/// written in place.
 class OutputFile {
  public:
   explicit OutputFile(const std::string& path);
@@ -38,6 +39,7 @@ class OutputFile {
 
  private:
   bool to_stdout_ = false;
+  bool direct_ = false;  ///< a device or a pipe: written in place
   bool committed_ = false;
   std::filesystem::path path_, temp_;
   std::ofstream file_;

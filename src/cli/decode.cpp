@@ -23,6 +23,8 @@ DecoderOptions decoder_options(const Args& args) {
   o.debounce_windows = int(args.get_int("debounce"));
   o.evidence_restart_windows = int(args.get_int("evidence-restart"));
   if (o.evidence_restart_windows < 0) throw UsageError("--evidence-restart must be 0 (never) or more windows");
+  o.evidence_margin = args.get_double("evidence-margin");
+  if (!(o.evidence_margin >= 0)) throw UsageError("--evidence-margin must be 0 (none) or more nats");
   o.regrasp_debounce_windows = int(args.get_int("regrasp-debounce"));
   o.regrasp_onset_windows = int(args.get_int("regrasp-onset"));
   o.probability_windows = int(args.get_int("probability-windows"));
@@ -53,6 +55,9 @@ void add_decoder_options(Args& args) {
       .option("evidence-restart", "N",
               "evidence: windows leaning to another grasp after which a held grasp is decided anew (0: never)",
               std::to_string(d.evidence_restart_windows))
+      .option("evidence-margin", "NATS",
+              "evidence: how much more summed log-probability another grasp needs than the held one to take its place (0: none)",
+              format_number(d.evidence_margin))
       .option("regrasp-debounce", "N",
               "debounce: windows of the same prediction before the gesture changes from a held grasp straight to another (the "
               "paper's: the --debounce value)",

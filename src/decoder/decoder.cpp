@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "midhmi/core/number_format.hpp"
 #include "midhmi/core/ring_buffer.hpp"
 #include "midhmi/decoder/debouncer.hpp"
 #include "midhmi/decoder/grasp_evidence.hpp"
@@ -31,8 +32,13 @@ decoder::DebounceWindows debounce_windows(const DecoderOptions& o) {
   return {.change = o.debounce_windows, .regrasp = o.regrasp_debounce_windows, .onset = o.regrasp_onset_windows};
 }
 
-decoder::EvidenceWindows evidence_windows(const DecoderOptions& o) {
-  return {.change = o.debounce_windows, .restart = o.evidence_restart_windows};
+decoder::EvidenceOptions evidence_options(const DecoderOptions& o) {
+  if (o.evidence_restart_windows < 0)
+    throw ConfigError("DecoderOptions::evidence_restart_windows is " + std::to_string(o.evidence_restart_windows) +
+                      ": 0 (never) or more windows");
+  if (!(o.evidence_margin >= 0))
+    throw ConfigError("DecoderOptions::evidence_margin is " + format_number(o.evidence_margin) + ": 0 (none) or more nats");
+  return {.change = o.debounce_windows, .restart = o.evidence_restart_windows, .margin = o.evidence_margin};
 }
 
 signal::SessionAlignerConfig aligner_config(const models::Model<float>& model, const DecoderOptions& o, int channels, bool need_wrist) {
@@ -142,7 +148,7 @@ struct Decoder::Impl {
     wrist_window.resize(4, length);
     logits.resize(Eigen::Index(classes.size()));
     average = decoder::ProbabilityAverage(int(classes.size()), o.probability_windows);
-    evidence = decoder::GraspEvidence(int(classes.size()), evidence_windows(o));
+    evidence = decoder::GraspEvidence(int(classes.size()), evidence_options(o));
     adf->prepare(length);
     next_window_end = length;
 
@@ -200,7 +206,8 @@ struct Decoder::Impl {
       ++stats.invalid_windows;
     }
     // Gesture: run the network even on an invalid window? No: its inputs
-    // are not trusted, so the decision and the state stay as they were.
+    // are not trusted, so the decision stays as it was (the evidence of a
+    // hold ends there: the next window names the grasp afresh).
     out.gesture_valid = valid;
     if (valid) {
       adf->forward(emg_window, wrist_window, logits);
@@ -227,6 +234,11 @@ struct Decoder::Impl {
     } else {
       out.probabilities.setConstant(0.0f);
       out.predicted = -1;
+      // What the decision remembers of the windows before a gap ends there:
+      // the person may have changed their grasp meanwhile.
+      evidence.interrupt();
+      debounce.interrupt();
+      average.reset();
     }
     out.gesture = gesture();
     out.force_estimate = force_estimate;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/rest_class.hpp"
 #include "midhmi/core/statistics.hpp"
 #include "midhmi/geometry/interpolation.hpp"
 #include "midhmi/signal/metrics.hpp"
@@ -23,8 +24,6 @@ bool interpolate(const std::vector<double>& t, const std::vector<double>& v, dou
 }
 
 constexpr double grasp_release_tolerance_s = 0.2;
-
-bool is_rest_name(const std::string& name) { return name == "Re" || name == "rest" || name == "neutral"; }
 
 ForceFit fit(const std::vector<double>& truth, const std::vector<double>& est) {
   ForceFit f;
@@ -100,7 +99,7 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
     session.truth.push_back(f);
     session.command.push_back(w.grip_force);
     // Force of a grasp, where the decoder also decided that grasp (it estimates that grasp's force).
-    if (is_rest_name(classes[std::size_t(g)]) || w.gesture != g) continue;
+    if (is_rest_class(classes[std::size_t(g)]) || w.gesture != g) continue;
     for (Series* x : {&force[classes[std::size_t(g)]], &all}) {
       x->truth.push_back(f);
       x->estimate.push_back(w.force_estimate);
@@ -152,7 +151,7 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
   if (r.labels) {
     for (std::size_t i = 0; i < r.labels->size(); ++i) {
       const int g = to_class[std::size_t(r.labels->gesture[i])];
-      if (g < 0 || is_rest_name(classes[std::size_t(g)])) continue;
+      if (g < 0 || is_rest_class(classes[std::size_t(g)])) continue;
       const double onset = r.labels->t_start[i], release = r.labels->t_end[i];
       GraspOutcome& o = m.grasp_success[classes[std::size_t(g)]];
       ++o.attempts;
@@ -179,7 +178,7 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
     double jerk_sq = 0, target_jerk_sq = 0;
     for (std::size_t i = 0; i < r.labels->size(); ++i) {
       const int g = to_class[std::size_t(r.labels->gesture[i])];
-      if (g < 0 || is_rest_name(classes[std::size_t(g)])) continue;
+      if (g < 0 || is_rest_class(classes[std::size_t(g)])) continue;
       const double from = r.labels->t_start[i] + grasp_onset_s, to = r.labels->t_end[i] - grasp_release_tolerance_s;
       std::vector<const DecodedWindow*> run;
       const auto close_run = [&] {

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/rest_class.hpp"
 #include "midhmi/core/number_format.hpp"
 #include "midhmi/eval/session_calibration.hpp"
 #include "midhmi/models/model_file.hpp"
@@ -12,7 +13,6 @@
 namespace midhmi::eval {
 namespace {
 
-bool is_rest_name(const std::string& name) { return name == "Re" || name == "rest" || name == "neutral"; }
 
 Spread spread(const std::vector<double>& v) {
   Spread s;
@@ -203,7 +203,7 @@ std::string OnlineEvaluation::markdown() const {
   row("gesture CA, debounced (%)", fig("CA", 100, "%.1f"));
   row("grasp success, per session (%)", fig("grasp_success", 100, "%.1f"));
   for (const auto& c : classes) {
-    if (is_rest_name(c)) continue;
+    if (is_rest_class(c)) continue;
     row("grasp success " + c, [&](const VariantSummary& s) {
       const auto it = s.grasp_success.find(c);
       if (it == s.grasp_success.end()) return std::string("-");
@@ -215,7 +215,7 @@ std::string OnlineEvaluation::markdown() const {
   row("grip command R2, grasps", fig("grip_R2", 1, "%.2f"));
   row("MCF-Net estimate R2, same windows", fig("estimate_R2", 1, "%.2f"));
   for (const auto& c : classes) {
-    if (is_rest_name(c)) continue;
+    if (is_rest_class(c)) continue;
     row("grip command R2 " + c + " (estimate)", [&](const VariantSummary& s) {
       const auto g = s.grip_r2.find(c), e = s.estimate_r2.find(c);
       if (g == s.grip_r2.end()) return std::string("-");

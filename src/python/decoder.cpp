@@ -45,6 +45,8 @@ const OptionTable<DecoderOptions>& decoder_options() {
       field("debounce_windows", &O::debounce_windows, "windows of the same prediction before the gesture changes to or from rest"),
       field("evidence_restart_windows", &O::evidence_restart_windows,
             "evidence: windows leaning to another grasp after which a held grasp is decided anew (0: never)"),
+      field("evidence_margin", &O::evidence_margin,
+            "evidence: nats by which another grasp's summed log-probability must exceed the held grasp's to take its place (0: none)"),
       field("regrasp_debounce_windows", &O::regrasp_debounce_windows,
             "debounce: windows of the same prediction before the gesture changes from a held grasp straight to another"),
       field("regrasp_onset_windows", &O::regrasp_onset_windows,

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/rest_class.hpp"
 #include "midhmi/core/natural_order.hpp"
 #include "midhmi/core/sha256.hpp"
 #include "midhmi/core/version.hpp"
@@ -34,11 +35,6 @@ std::string name_of(const RecordingSet& s, std::size_t i) {
 }
 
 // The rest class gets no force network: it is named so in the protocol.
-bool is_rest(const std::string& name) {
-  std::string n;
-  for (const char c : name) n += char(std::tolower(static_cast<unsigned char>(c)));
-  return n == "re" || n == "rest" || n == "neutral";
-}
 
 StationaritySamples concat(const std::vector<StationaritySamples>& parts) {
   StationaritySamples out;
@@ -470,7 +466,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
     for (std::size_t g = 0; g < d.classes.size(); ++g) {
       const std::string& name = d.classes[g];
       const std::uint64_t net_seed = seeds.next(), train_seed = seeds.next();  // drawn for every class: stable seeds
-      if (is_rest(name)) continue;
+      if (is_rest_class(name)) continue;
       models::McfConfig cfg;
       cfg.gesture = name;
       cfg.emg_channels = d.channels;

@@ -1,8 +1,16 @@
 // midhmi decode end to end on a recording shaped for the small test model.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <thread>
 
 #include "midhmi/geometry/so3.hpp"
 #include "midhmi/io/csv.hpp"
@@ -95,6 +103,35 @@ TEST(DecodeCli, WritesOneRowPerWindowAndMetrics) {
   EXPECT_EQ(m.at("confusion").size(), 8u);
 }
 
+// --out naming a pipe (or /dev/null) writes into it: a temporary file
+// renamed onto it would replace it (as root, /dev/null itself).
+TEST(DecodeCli, WritesIntoAPipeInPlace) {
+  test::TempDir dir("decode-fifo");
+  io::write_recording(dir / "r.h5", recording());
+  const auto fifo = dir / "decoded.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string got;
+  std::thread reader([&] {
+    std::ifstream in(fifo, std::ios::binary);
+    got.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  });
+  const auto r = test::run_cli("decode --model " + (test::fixtures_dir() / "model_small.safetensors").string() + " --recording " +
+                               (dir / "r.h5").string() + " --out " + fifo.string());
+  if (!std::filesystem::is_fifo(fifo)) {
+    reader.detach();  // it waits on the pipe that was replaced
+    FAIL() << "the pipe was replaced by a file";
+  }
+  if (r.exit_code != 0) {  // the reader still waits for a writer: give it one that closes at once
+    const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+    if (fd >= 0) ::close(fd);
+  }
+  reader.join();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "decoded.fifo.partial"));
+  EXPECT_EQ(got.rfind("t,window,valid,", 0), 0u) << got.substr(0, 80);
+  EXPECT_EQ(std::count(got.begin(), got.end(), '\n'), long(1 + (4000 - 15) / 8 + 1)) << "the header and one row per window";
+}
+
 TEST(DecodeCli, ARecordingThatDoesNotFitTheModelIsNamed) {
   test::TempDir dir("decode-bad");
   io::Recording rec = recording();
@@ -119,6 +156,11 @@ TEST(DecodeCli, BadGestureOptionsAreNamed) {
   const auto restart = test::run_cli(common + " --evidence-restart -1");
   EXPECT_EQ(restart.exit_code, 2);
   EXPECT_NE(restart.err.find("--evidence-restart must be 0 (never) or more windows"), std::string::npos) << restart.err;
+  for (const char* margin : {"-1", "nan"}) {
+    const auto m = test::run_cli(common + " --evidence-margin " + margin);
+    EXPECT_EQ(m.exit_code, 2) << margin;
+    EXPECT_NE(m.err.find("--evidence-margin must be 0 (none) or more nats"), std::string::npos) << m.err;
+  }
   EXPECT_FALSE(std::filesystem::exists(dir / "d.csv"));
 }
 

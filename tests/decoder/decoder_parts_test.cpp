@@ -56,6 +56,22 @@ TEST(Debouncer, AChangeFromOneGraspToAnotherNeedsTheRegraspCount) {
   EXPECT_EQ(rest7.update(7), 7);
 }
 
+TEST(Debouncer, AfterAGapAChangeToAnotherGraspNeedsOnlyTheChangeCount) {
+  const DebounceWindows w{.change = 2, .regrasp = 4, .onset = 3};
+  Debouncer held(w), gap(w);
+  for (int i = 0; i < 6; ++i) {  // grasp 1, held past its onset windows
+    held.update(1);
+    gap.update(1);
+  }
+  gap.interrupt();
+  EXPECT_EQ(gap.current(), 1) << "the gesture stays through the gap";
+  const std::vector<int> want_held = {1, 1, 1, 2}, want_gap = {1, 2, 2, 2};
+  for (std::size_t i = 0; i < want_held.size(); ++i) {
+    EXPECT_EQ(held.update(2), want_held[i]) << "window " << i << " without a gap";
+    EXPECT_EQ(gap.update(2), want_gap[i]) << "window " << i << " after a gap";
+  }
+}
+
 TEST(ForceCommand, TheLatchAveragesTheFirstWindowsThenHolds) {
   ForceCommand latch({.policy = ForcePolicy::latch, .latch_windows = 3});
   latch.transition();

@@ -5,10 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <set>
 
 #include "allocation_counter.hpp"
+#include "midhmi/core/error.hpp"
 #include "midhmi/decoder/debouncer.hpp"
 #include "midhmi/decoder/grasp_evidence.hpp"
 #include "midhmi/geometry/so3.hpp"
@@ -19,6 +21,7 @@
 #include "midhmi/sim/kinematics.hpp"
 #include "midhmi_test.hpp"
 #include "small_session.hpp"
+#include "thrown_message.hpp"
 
 MIDHMI_DEFINE_ALLOCATION_COUNTER
 
@@ -82,17 +85,20 @@ TEST(Decoder, ComputesExactlyWhatTheOfflinePipelineComputes) {
 // The gesture is the policy's decision over the windows' outputs: the
 // evidence over each window's log-probabilities (its logits less one
 // constant), or the debounce of each window's arg-max; an invalid window
-// leaves the decision as it was.
+// leaves the decision as it was (and interrupts the evidence).
 TEST(Decoder, TheGestureIsThePolicysDecisionOverTheWindows) {
   const io::Recording r = test::small_recording(2.0, 1);
   DecoderOptions evidence_options;
   evidence_options.evidence_restart_windows = 5;
+  evidence_options.evidence_margin = 1.5;
   DecoderOptions debounce_options;
   debounce_options.gesture_policy = decoder::GesturePolicy::debounce;
   Decoder by_evidence = Decoder::from_file(kModel, evidence_options), by_debounce = Decoder::from_file(kModel, debounce_options);
   const auto evidence_out = decode_all(by_evidence, r), debounce_out = decode_all(by_debounce, r);
   ASSERT_EQ(evidence_out.size(), debounce_out.size());
-  decoder::GraspEvidence evidence(8, {.change = evidence_options.debounce_windows, .restart = evidence_options.evidence_restart_windows});
+  decoder::GraspEvidence evidence(8, {.change = evidence_options.debounce_windows,
+                                      .restart = evidence_options.evidence_restart_windows,
+                                      .margin = evidence_options.evidence_margin});
   decoder::Debouncer debounce({.change = debounce_options.debounce_windows,
                                .regrasp = debounce_options.regrasp_debounce_windows,
                                .onset = debounce_options.regrasp_onset_windows});
@@ -103,6 +109,8 @@ TEST(Decoder, TheGestureIsThePolicysDecisionOverTheWindows) {
     if (e.gesture_valid) {
       evidence.update(e.probabilities.array().log().matrix());
       debounce.update(debounce_out[i].predicted);
+    } else {
+      evidence.interrupt();
     }
     EXPECT_EQ(e.gesture, evidence.current()) << "window " << i;
     EXPECT_EQ(debounce_out[i].gesture, debounce.current()) << "window " << i;
@@ -111,6 +119,20 @@ TEST(Decoder, TheGestureIsThePolicysDecisionOverTheWindows) {
   }
   EXPECT_GE(gestures.size(), 2u) << "the session decides more than one gesture";
   EXPECT_GT(apart, 0) << "the two policies decide differently somewhere, so each comparison tells them apart";
+}
+
+TEST(Decoder, RefusesEvidenceOptionsOutOfRangeNamingThem) {
+  DecoderOptions margin;
+  margin.evidence_margin = -0.5;
+  EXPECT_EQ(test::thrown_message<ConfigError>([&] { Decoder::from_file(kModel, margin); }),
+            "DecoderOptions::evidence_margin is -0.5: 0 (none) or more nats");
+  margin.evidence_margin = std::nan("");
+  EXPECT_EQ(test::thrown_message<ConfigError>([&] { Decoder::from_file(kModel, margin); }),
+            "DecoderOptions::evidence_margin is nan: 0 (none) or more nats");
+  DecoderOptions restart;
+  restart.evidence_restart_windows = -2;
+  EXPECT_EQ(test::thrown_message<ConfigError>([&] { Decoder::from_file(kModel, restart); }),
+            "DecoderOptions::evidence_restart_windows is -2: 0 (never) or more windows");
 }
 
 TEST(Decoder, HoldsPositionAndGripWhenAStreamStops) {

@@ -37,7 +37,7 @@ TEST(GraspEvidence, WhetherTheHandGraspsIsTheGraspsTogetherAgainstRest) {
 }
 
 TEST(GraspEvidence, AHeldGraspOutlastsWindowsLeaningToAnother) {
-  GraspEvidence e(4, {.change = 1, .restart = 0});
+  GraspEvidence e(4, {.change = 1, .restart = 0, .margin = 0});
   // Five windows for grasp 1 with a margin of 4: evidence 20 over grasp 2.
   for (int i = 0; i < 5; ++i) EXPECT_EQ(e.update(logits(-9, 4, 0, 0)), 1);
   // Windows leaning to grasp 2 by 2 each: the sums tie after 10 (a tie keeps the
@@ -47,10 +47,37 @@ TEST(GraspEvidence, AHeldGraspOutlastsWindowsLeaningToAnother) {
 }
 
 TEST(GraspEvidence, TheFirstWindowsOfAGraspAreCorrectedAsTheEvidenceGrows) {
-  GraspEvidence e(4, {.change = 1});
+  GraspEvidence e(4, {.change = 1, .margin = 0});
   EXPECT_EQ(e.update(logits(-9, 0, 1, 0)), 2);  // a rising grasp leans to its neighbour
   EXPECT_EQ(e.update(logits(-9, 3, 0, 0)), 1);  // 3 against 1
   EXPECT_EQ(e.update(logits(-9, 3, 0, 0)), 1);
+}
+
+TEST(GraspEvidence, TheHeldGraspGivesWayOnlyWhenAnotherLeadsByTheMargin) {
+  const std::vector<Eigen::VectorXf> in = {logits(-9, 2, 0, 0), logits(-9, 0, 6, 0), logits(-9, 0, 1, 0), logits(-9, 3, 0, 0)};
+  // Without a margin one window leaning to grasp 2 turns the young hold to it.
+  GraspEvidence no_margin(4, {.change = 1, .restart = 0, .margin = 0});
+  EXPECT_EQ(no_margin.update(in[0]), 1);
+  EXPECT_EQ(no_margin.update(in[1]), 2);  // 6 against 2
+  // With a margin of 4 nats: 6 against 2 is a lead of exactly 4, not more;
+  // 7 against 2 is; then grasp 2 is held and 5 against 7 does not turn it back.
+  GraspEvidence e(4, {.change = 1, .restart = 0, .margin = 4});
+  const std::vector<int> want = {1, 1, 2, 2};
+  for (std::size_t i = 0; i < in.size(); ++i) EXPECT_EQ(e.update(in[i]), want[i]) << "window " << i;
+  // The onset names its own window's grasp, whatever the margin.
+  GraspEvidence large(4, {.change = 1, .restart = 0, .margin = 100});
+  EXPECT_EQ(large.update(logits(-9, 0, 0, 1)), 3);
+  EXPECT_EQ(large.update(logits(-9, 50, 0, 0)), 3);
+  EXPECT_EQ(large.update(logits(9, 0, 0, 0)), 0);
+  EXPECT_EQ(large.update(logits(-9, 1, 0, 0)), 1) << "a new grasp is named afresh";
+}
+
+TEST(GraspEvidence, ANegativeOrNanMarginIsNone) {
+  for (const double margin : {-3.0, std::nan("")}) {
+    GraspEvidence e(4, {.change = 1, .restart = 0, .margin = margin});
+    EXPECT_EQ(e.update(logits(-9, 1, 0, 0)), 1);
+    EXPECT_EQ(e.update(logits(-9, 0, 2, 0)), 2) << "margin " << margin;
+  }
 }
 
 TEST(GraspEvidence, ARunOfLeaningWindowsRestartsTheEvidence) {
@@ -76,6 +103,24 @@ TEST(GraspEvidence, EveryGraspStartsFromNoEvidence) {
   e.reset();
   EXPECT_EQ(e.current(), 0);
   EXPECT_EQ(e.update(logits(-9, 0, 0, 1)), 3) << "and at reset";
+}
+
+TEST(GraspEvidence, AGapEndsTheHoldsEvidenceButNotTheGrasp) {
+  GraspEvidence e(4, {.change = 2, .restart = 0, .margin = 4});
+  for (int i = 0; i < 50; ++i) e.update(logits(-9, 4, 0, 0));  // evidence 200 for grasp 1
+  EXPECT_EQ(e.current(), 1);
+  e.interrupt();
+  EXPECT_EQ(e.current(), 1) << "the decision stays through the gap";
+  EXPECT_EQ(e.update(logits(-9, 0, 0, 1)), 3) << "the first window after it names the grasp";
+  EXPECT_EQ(e.update(logits(-9, 3, 0, 0)), 3) << "3 against 1 is within the margin again";
+  // One window of rest after a gap is not a release: the change count still holds.
+  e.interrupt();
+  EXPECT_EQ(e.update(logits(9, 0, 0, 0)), 3);
+  EXPECT_EQ(e.update(logits(9, 0, 0, 0)), 0);
+  // At rest a gap changes nothing.
+  e.interrupt();
+  EXPECT_EQ(e.update(logits(-9, 0, 1, 0)), 0);
+  EXPECT_EQ(e.update(logits(-9, 0, 1, 0)), 2);
 }
 
 TEST(GraspEvidence, AModelWithoutGraspsOrLogitsOfAnotherSizeStayAtRest) {

@@ -31,7 +31,7 @@ struct Pin {
 // Pinned for the shipped build's instruction set (AVX-512, the default);
 // an AVX2 build skips with its own number until it is pinned from such a
 // machine.
-constexpr Pin kPins[] = {{"x86-64 AVX-512", 0xd3e4e6bee30bfd77ull}};
+constexpr Pin kPins[] = {{"x86-64 AVX-512", 0xd4918e7e55494726ull}};
 
 std::string instruction_set() {
 #if defined(__x86_64__) && defined(__AVX2__) && defined(__FMA__) && !defined(__AVX512F__)

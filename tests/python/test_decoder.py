@@ -153,13 +153,15 @@ def test_bad_arrays_raise_naming_the_argument(myo_sessions, call, message):
 def test_options_are_the_decoder_options(myo_sessions, tmp_path):
     model = default_model(8)
     assert midhmi.DECODER_OPTIONS["debounce_windows"] == 3 and midhmi.DECODER_OPTIONS["pose_detector"] is None
-    assert midhmi.DECODER_OPTIONS["gesture_policy"] == "evidence"
+    assert midhmi.DECODER_OPTIONS["gesture_policy"] == "evidence" and midhmi.DECODER_OPTIONS["evidence_margin"] == 4.0
     with pytest.raises(midhmi.ConfigError, match="unknown option 'debounce' \\(known: gesture_policy, debounce_windows, "):
         midhmi.Decoder(model, debounce=5)
     with pytest.raises(midhmi.ConfigError, match="unknown gesture policy 'vote' \\(expected debounce or evidence\\)"):
         midhmi.Decoder(model, gesture_policy="vote")
     with pytest.raises(midhmi.ConfigError, match="unknown position estimator 'kalman' \\(expected soft-zupt, naive or ekf\\)"):
         midhmi.Decoder(model, pose_estimator="kalman")
+    with pytest.raises(midhmi.ConfigError, match="DecoderOptions::evidence_margin is -1: 0 \\(none\\) or more nats"):
+        midhmi.Decoder(model, evidence_margin=-1.0)
     with pytest.raises(midhmi.ConfigError, match="option 'debounce_windows' is a str, expected int"):
         midhmi.Decoder(model, debounce_windows="3")
     with pytest.raises(midhmi.InputError, match="nothere.safetensors"):

@@ -9,7 +9,9 @@
 // while its force rises, are the ones most often decoded as a neighbouring
 // grasp, so for `onset` windows after a change from rest a correction to
 // another grasp takes only the `change` count. Changes to and from rest keep
-// the paper's delays. Until the first decision the output is `rest`.
+// the paper's delays. Until the first decision the output is `rest`. After a
+// gap in the windows (interrupt()) the person may hold another grasp than
+// before it: the windows after a gap are onset windows too.
 namespace midhmi::decoder {
 
 /// Windows of the same prediction a gesture change needs.
@@ -39,6 +41,9 @@ class Debouncer {
   }
   /// The debounced gesture.
   int current() const noexcept { return current_; }
+  /// Windows are missing (a gap): the gesture stays, and for the next
+  /// `onset` windows a change to another grasp needs only `change`.
+  void interrupt() noexcept { held_ = 0; }
   /// Back to rest, forgetting any candidate run.
   void reset() noexcept {
     current_ = rest_;
