@@ -47,6 +47,11 @@ TEST(SemgOnlyCli, AnArmbandAloneGetsGesturesDecodedAndScored) {
   const auto m = nlohmann::json::parse(test::read_file(dir / "m.json"));
   EXPECT_GT(m.at("labelled_windows").get<long>(), 1000);
   EXPECT_GT(m.at("CA").get<double>(), 0.5) << "seven gestures: chance is 1/7";
+  // The session's repetitions are joined with gaps, one gesture each, no
+  // rest between: a gap ends the hold, so the decided gesture follows each
+  // repetition and is right at least as often as each window's arg-max
+  // (it was 0.49 against 0.75 when one gesture's evidence held the next).
+  EXPECT_GE(m.at("CA").get<double>(), m.at("CA_argmax").get<double>());
   EXPECT_EQ(m.at("pose_samples"), 0);
 }
 
