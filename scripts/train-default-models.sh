@@ -18,8 +18,9 @@ mkdir -p "$out"
 # augmented with the armband turned by up to one electrode and per-channel
 # gains. On ten unseen people, more training people lifted the arg-max CA
 # from 80.9 % (ten people) to 86.2 % (twenty), 90.4 % (forty) and 92.1 %
-# (sixty, in a run of the gesture network alone); four validation people
-# pick the epoch more surely than one (docs/evaluation.md).
+# (sixty, in a run of the gesture network alone); seventy did no better
+# over twenty unseen people and needed 21 GB to train (sixty: 16 GB); four
+# validation people pick the epoch more surely than one (docs/evaluation.md).
 "$midhmi" simulate --out "$data/midhmi" --profile midhmi --subjects 65 --sessions 2 --grasp-s 10 --rest-s 3 --seed 101 --quiet
 sessions() {  # the two sessions of each person, comma-separated
   local list=""
