@@ -206,8 +206,7 @@ struct Decoder::Impl {
       ++stats.invalid_windows;
     }
     // Gesture: run the network even on an invalid window? No: its inputs
-    // are not trusted, so the decision stays as it was (the evidence of a
-    // hold ends there: the next window names the grasp afresh).
+    // are not trusted, so the decision stays as it was.
     out.gesture_valid = valid;
     if (valid) {
       adf->forward(emg_window, wrist_window, logits);

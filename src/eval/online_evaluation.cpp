@@ -13,7 +13,6 @@
 namespace midhmi::eval {
 namespace {
 
-
 Spread spread(const std::vector<double>& v) {
   Spread s;
   s.n = long(v.size());

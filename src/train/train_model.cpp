@@ -34,8 +34,6 @@ std::string name_of(const RecordingSet& s, std::size_t i) {
   return i < s.sources.size() ? s.sources[i] : s.recordings[i].subject + "/" + s.recordings[i].session;
 }
 
-// The rest class gets no force network: it is named so in the protocol.
-
 StationaritySamples concat(const std::vector<StationaritySamples>& parts) {
   StationaritySamples out;
   Eigen::Index n = 0;
@@ -466,7 +464,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
     for (std::size_t g = 0; g < d.classes.size(); ++g) {
       const std::string& name = d.classes[g];
       const std::uint64_t net_seed = seeds.next(), train_seed = seeds.next();  // drawn for every class: stable seeds
-      if (is_rest_class(name)) continue;
+      if (is_rest_class(name)) continue;  // rest gets no force network
       models::McfConfig cfg;
       cfg.gesture = name;
       cfg.emg_channels = d.channels;
