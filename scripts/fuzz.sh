@@ -48,6 +48,8 @@ max_len() { case "$1" in recording) echo 131072 ;; *) echo 4096 ;; esac; }
 # instead, so it returns NULL as glibc does. (operator new still reports.)
 export LSAN_OPTIONS="suppressions=$root/fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export ASAN_OPTIONS="allocator_may_return_null=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+# A UBSan report without a stack could not be told apart.
+export UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 
 # Whose bug a finding is: the first stack frame that is neither a sanitizer,
 # libFuzzer nor libc. libhdf5 1.10 (Debian 12) trusts sizes and indices in a
@@ -55,12 +57,23 @@ export ASAN_OPTIONS="allocator_may_return_null=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 # refuses what it can see before HDF5 does (docs/recording-format.md,
 # "Damaged files"), and the rest is reported apart, in findings/<target>/libhdf5/,
 # without failing the run.
+# The report of one input run alone, bounded as the fuzzing run bounds it.
+report_of() { timeout 60 "$1" -runs=1 -timeout=10 -rss_limit_mb=2048 "$2" 2>&1 || true; }
+first_frame() {
+  grep -E '^ +#[0-9]+ ' |
+    grep -vE '__interceptor_|__asan|__sanitizer|__ubsan|fuzzer::|libc\.so|/sysdeps/|in (malloc|calloc|realloc|memcpy|memmove|memset) |in operator new' |
+    head -1 || true
+}
 owner_of() {
-  local frame
-  frame=$("$1" -runs=1 "$2" 2>&1 | grep -E '^ +#[0-9]+ ' |
-    grep -vE '__interceptor_|__asan|__sanitizer|__ubsan|fuzzer::|libc\.so|/sysdeps/|in (malloc|calloc|realloc|memcpy|memmove|memset) ' |
-    head -1 || true)
-  if grep -q 'libhdf5' <<<"$frame"; then echo libhdf5; else echo midhmi; fi
+  if grep -q 'libhdf5' <<<"$(report_of "$1" "$2" | first_frame)"; then echo libhdf5; else echo midhmi; fi
+}
+# What a finding of midhmi's is, printed with the table: CI keeps the log's
+# tail, not the inputs, so the kind and where it happened are printed here.
+describe() {
+  local report
+  report=$(report_of "$1" "$2")
+  echo "  $(basename "$2"): $(grep -m1 -E 'ERROR: |runtime error: ' <<<"$report" | sed -E 's/^==[0-9]+== ?//')"
+  grep -E '^ +#[0-9]+ ' <<<"$report" | grep -vE '__sanitizer|__asan|fuzzer::' | head -6 | sed -E 's/ \(BuildId: [0-9a-f]+\)//; s/^ +/    /'
 }
 
 printf '%-12s %14s %9s %8s  %s\n' target executions findings libhdf5 status
@@ -109,5 +122,8 @@ for t in "${targets[@]}"; do
   [[ $hdf5 -gt 0 ]] && status="$status; inside libhdf5: $findings/libhdf5"
   [[ $flaky -gt 0 ]] && status="$status; $flaky not reproduced alone: $findings/not-reproduced"
   printf '%-12s %14s %9s %8s  %s\n' "$t" "${execs:-?}" "$found" "$hdf5" "$status"
+  if [[ $found -gt 0 ]]; then
+    while IFS= read -r input; do describe "$bin" "$input"; done < <(find "$findings" -maxdepth 1 -type f -newer "$log.start")
+  fi
 done
 [[ $total_findings -eq 0 ]]

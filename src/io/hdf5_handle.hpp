@@ -180,7 +180,8 @@ void read_rows(hid_t dataset, const std::string& path, hsize_t rows, hid_t mem_t
 /// [0, rows) lies past the end of the file. A file whose writer was cut off
 /// is opened without HDF5's end-of-file check (SWMR read), and the file
 /// driver silently reads zeros past the end: this check turns that into an
-/// error instead of wrong data.
+/// error instead of wrong data. So is an unfiltered chunk whose stored size
+/// is not its shape's (the shape would size the allocation).
 ///
 /// Returns how many rows the file stores at most (stored chunks times their
 /// rows): a damaged file may declare far more, and nothing may be allocated

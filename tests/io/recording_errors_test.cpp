@@ -436,6 +436,58 @@ TEST_F(RecordingErrors, RowsTheFileDoesNotStoreAreRefusedBeforeAnyAllocation) {
   EXPECT_NE(e.find(": the file is damaged"), std::string::npos) << e;
 }
 
+// A chunk's entry in the chunk index gives its stored size. An unfiltered
+// chunk always stores the chunk's whole shape, so a smaller one is damage
+// (or a raw write that bypassed HDF5's layout): its declared rows are not
+// in the file, and nothing is allocated for them.
+TEST_F(RecordingErrors, AChunkSmallerThanItsShapeIsRefusedBeforeAnyAllocation) {
+  edit([](hid_t f) {
+    for (const char* name : {"/force/t", "/force/value"}) {
+      H5Ldelete(f, name, H5P_DEFAULT);
+      const hsize_t rows = hsize_t(1) << 27;  // one chunk of 1 GiB of doubles
+      const hid_t space = H5Screate_simple(1, &rows, nullptr);
+      const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+      H5Pset_chunk(dcpl, 1, &rows);
+      const hid_t d = H5Dcreate2(f, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+      ASSERT_GE(d, 0) << name;
+      const std::vector<double> ten = ramp(10, 0.1);
+      const hsize_t origin = 0;
+      // Direct chunk writes store the bytes as given: 80 of them.
+      ASSERT_GE(H5Dwrite_chunk(d, H5P_DEFAULT, 0, &origin, ten.size() * sizeof(double), ten.data()), 0);
+      H5Dclose(d);
+      H5Pclose(dcpl);
+      H5Sclose(space);
+    }
+  });
+  const std::string e = error();
+  EXPECT_EQ(e, src + ": dataset '/force/value': the chunk at rows 0..134217727 stores 80 bytes, but an unfiltered "
+                     "chunk of its shape stores 1073741824: the file is damaged")
+      << e;
+}
+
+// A virtual dataset's shape says nothing of what is stored: it is refused
+// before its 2^40 rows are allocated for.
+TEST_F(RecordingErrors, VirtualDatasetsAreRefused) {
+  edit([](hid_t f) {
+    H5Ldelete(f, "/force/value", H5P_DEFAULT);
+    const hsize_t ten = 10, huge = hsize_t(1) << 40;
+    const hid_t source = H5Screate_simple(1, &ten, nullptr);
+    const hid_t space = H5Screate_simple(1, &huge, nullptr);
+    const hsize_t start = 0;
+    H5Sselect_hyperslab(space, H5S_SELECT_SET, &start, nullptr, &ten, nullptr);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    ASSERT_GE(H5Pset_virtual(dcpl, space, ".", "/force/t", source), 0);
+    const hid_t d = H5Dcreate2(f, "/force/value", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    ASSERT_GE(d, 0);
+    H5Dclose(d);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    H5Sclose(source);
+  });
+  EXPECT_EQ(error(), src + ": dataset '/force/value' has a virtual layout (its data would be in other datasets); a "
+                           "recording's datasets are chunked or contiguous");
+}
+
 TEST_F(RecordingErrors, DamagedGlobalHeapIsRefusedAtItsByteOffset) {
   auto bytes = file_bytes(path);
   const std::size_t at = first_collection(bytes);
