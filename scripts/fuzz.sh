@@ -57,23 +57,18 @@ export UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 # refuses what it can see before HDF5 does (docs/recording-format.md,
 # "Damaged files"), and the rest is reported apart, in findings/<target>/libhdf5/,
 # without failing the run.
-# The report of one input run alone, bounded as the fuzzing run bounds it.
-report_of() { timeout 60 "$1" -runs=1 -timeout=10 -rss_limit_mb=2048 "$2" 2>&1 || true; }
+# Interceptors (malloc, strdup, memcpy, ...) are the sanitizers' stand-ins
+# for libc, compiled into the fuzz target: their caller is the owner.
 first_frame() {
   grep -E '^ +#[0-9]+ ' |
-    grep -vE '__interceptor_|__asan|__sanitizer|__ubsan|fuzzer::|libc\.so|/sysdeps/|in (malloc|calloc|realloc|memcpy|memmove|memset) |in operator new' |
+    grep -vE '__interceptor_|__asan|__sanitizer|__ubsan|fuzzer::|libc\.so|/sysdeps/|in (malloc|calloc|realloc|free|mem[a-z]*|str[a-z]*|wcs[a-z]*) |in operator (new|delete)' |
     head -1 || true
-}
-owner_of() {
-  if grep -q 'libhdf5' <<<"$(report_of "$1" "$2" | first_frame)"; then echo libhdf5; else echo midhmi; fi
 }
 # What a finding of midhmi's is, printed with the table: CI keeps the log's
 # tail, not the inputs, so the kind and where it happened are printed here.
 describe() {
-  local report
-  report=$(report_of "$1" "$2")
-  echo "  $(basename "$2"): $(grep -m1 -E 'ERROR: |runtime error: ' <<<"$report" | sed -E 's/^==[0-9]+== ?//')"
-  grep -E '^ +#[0-9]+ ' <<<"$report" | grep -vE '__sanitizer|__asan|fuzzer::' | head -6 | sed -E 's/ \(BuildId: [0-9a-f]+\)//; s/^ +/    /'
+  echo "  $1: $(grep -m1 -E 'ERROR: |runtime error: ' <<<"$2" | sed -E 's/^==[0-9]+== ?//')"
+  grep -E '^ +#[0-9]+ ' <<<"$2" | grep -vE '__sanitizer|__asan|fuzzer::' | head -6 | sed -E 's/ \(BuildId: [0-9a-f]+\)//; s/^ +/    /'
 }
 
 printf '%-12s %14s %9s %8s  %s\n' target executions findings libhdf5 status
@@ -100,20 +95,34 @@ for t in "${targets[@]}"; do
   found=0
   hdf5=0
   flaky=0
+  details=""
   while IFS= read -r input; do
-    # A time-out or crash that does not happen again when the input runs
-    # alone came from state that earlier inputs left in the process (HDF5
-    # keeps files it failed to close): kept apart, in not-reproduced/.
-    if timeout 60 "$bin" -runs=1 -timeout=10 -rss_limit_mb=2048 "$input" >/dev/null 2>&1; then
+    # Each input runs alone, bounded as in the fuzzing run, up to three
+    # times: libhdf5 reads uninitialised memory on some damaged files, so
+    # one run may fail inside it, the next run out of memory (whose report
+    # is a heap profile, not the culprit) or not at all. One failure inside
+    # libhdf5 makes the input libhdf5's. A time-out or crash that does not
+    # happen again when the input runs alone came from state that earlier
+    # inputs left in the process (HDF5 keeps files it failed to close):
+    # kept apart, in not-reproduced/.
+    owner="" first_report=""
+    for _ in 1 2 3; do
+      report=$(timeout 60 "$bin" -runs=1 -timeout=10 -rss_limit_mb=2048 "$input" 2>&1) && continue
+      [[ -z "$first_report" ]] && first_report=$report
+      if grep -q 'libhdf5' <<<"$(first_frame <<<"$report")"; then owner=libhdf5; break; fi
+      owner=midhmi
+    done
+    if [[ -z "$owner" ]]; then
       mkdir -p "$findings/not-reproduced"
       mv "$input" "$findings/not-reproduced/"
       flaky=$((flaky + 1))
-    elif [[ $(owner_of "$bin" "$input") == libhdf5 ]]; then
+    elif [[ $owner == libhdf5 ]]; then
       mkdir -p "$findings/libhdf5"
       mv "$input" "$findings/libhdf5/"
       hdf5=$((hdf5 + 1))
     else
       found=$((found + 1))
+      details+="$(describe "$(basename "$input")" "$first_report")"$'\n'
     fi
   done < <(find "$findings" -maxdepth 1 -type f -newer "$log.start")
   total_findings=$((total_findings + found))
@@ -122,8 +131,6 @@ for t in "${targets[@]}"; do
   [[ $hdf5 -gt 0 ]] && status="$status; inside libhdf5: $findings/libhdf5"
   [[ $flaky -gt 0 ]] && status="$status; $flaky not reproduced alone: $findings/not-reproduced"
   printf '%-12s %14s %9s %8s  %s\n' "$t" "${execs:-?}" "$found" "$hdf5" "$status"
-  if [[ $found -gt 0 ]]; then
-    while IFS= read -r input; do describe "$bin" "$input"; done < <(find "$findings" -maxdepth 1 -type f -newer "$log.start")
-  fi
+  printf '%s' "$details"
 done
 [[ $total_findings -eq 0 ]]
