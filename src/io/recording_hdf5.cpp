@@ -376,25 +376,26 @@ hsize_t check_storage_in_file(hid_t dataset, const std::string& path, hsize_t ro
   for (std::size_t d = 1; d < dims.size(); ++d) row_elements = times(row_elements, dims[d]);
   if (row_elements == 0) return rows;
 
+  Type type(check(H5Dget_type(dataset), where, what));
+  const hsize_t element_bytes = std::max<hsize_t>(1, H5Tget_size(type.get()));
   const H5D_layout_t layout = H5Pget_layout(dcpl.get());
   if (layout == H5D_CONTIGUOUS || layout == H5D_COMPACT) {
     // Compact data lives in the object header, which HDF5 reads whole.
     const hsize_t storage = H5Dget_storage_size(dataset);
     if (layout == H5D_CONTIGUOUS) past_end(H5Dget_offset(dataset), storage, "its data");
-    Type type(check(H5Dget_type(dataset), where, what));
-    return storage / times(row_elements, std::max<hsize_t>(1, H5Tget_size(type.get())));
+    return storage / times(row_elements, element_bytes);
   }
   // A virtual dataset's rows live in other datasets, perhaps other files,
   // and its shape bounds nothing: a recording is never one.
-  if (layout != H5D_CHUNKED)
+  if (layout == H5D_VIRTUAL)
     bad(where, "dataset '" + path + "' has a virtual layout (its data would be in other datasets); a recording's "
                    "datasets are chunked or contiguous");
+  if (layout != H5D_CHUNKED) fail(where, what);
   std::vector<hsize_t> chunk(static_cast<std::size_t>(rank)), offset(static_cast<std::size_t>(rank));
   check(H5Pget_chunk(dcpl.get(), rank, chunk.data()), where, what);
   hsize_t chunk_elements = 1;
   for (const hsize_t c : chunk) chunk_elements = times(chunk_elements, c);
-  Type type(check(H5Dget_type(dataset), where, what));
-  const hsize_t chunk_bytes = times(chunk_elements, std::max<hsize_t>(1, H5Tget_size(type.get())));
+  const hsize_t chunk_bytes = times(chunk_elements, element_bytes);
   // An unfiltered chunk stores its whole shape, edge chunks included; a
   // filtered one (another writer's compression) is trusted to decode to it.
   const bool unfiltered = H5Pget_nfilters(dcpl.get()) == 0;
@@ -411,8 +412,8 @@ hsize_t check_storage_in_file(hid_t dataset, const std::string& path, hsize_t ro
     const std::string part = std::string("the chunk at rows ").append(std::to_string(offset[0])) + ".." +
                              std::to_string(offset[0] + chunk[0] - 1);
     past_end(addr, size, part);
-    // Else the declared chunk shape, not the stored bytes, sizes what the
-    // reader allocates: a damaged chunk shape asks for gigabytes.
+    // Unchecked, the declared chunk shape, not the stored bytes, would size
+    // what the reader allocates: a damaged chunk shape asks for gigabytes.
     if (unfiltered && size != chunk_bytes)
       bad(where, "dataset '" + path + "': " + part + " stores " + std::to_string(size) +
                      " bytes, but an unfiltered chunk of its shape stores " + std::to_string(chunk_bytes) +
