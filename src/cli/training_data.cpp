@@ -108,6 +108,8 @@ void add_training_options(Args& args) {
       .option("augment-shift", "SECONDS", "augmentation: windows shifted by up to +-SECONDS (0: off)", "0")
       .option("augment-electrode-shift", "ELECTRODES", "augmentation: the armband turned by up to +-ELECTRODES around the "
               "arm, from the recording's layout (0: off)", "0")
+      .option("augment-gain-field", "SD", "augmentation: a gain that varies smoothly around the arm, exp of a random "
+              "3-harmonic field of sd SD, per window, from the recording's layout (0: off)", "0")
       .flag("no-baselines", "skip LDA and the random forest on the same windows")
       .option("seed", "N", "seed of initialisation and shuffling", "1")
       .option("threads", "N", "worker threads (the same seed and thread count give the same file bit for bit)",
@@ -151,6 +153,7 @@ train::TrainConfig training_config(const Args& args) {
   c.adf.augment.noise_snr_db = args.has("augment-noise-snr") ? args.get_double("augment-noise-snr") : 0.0;
   c.adf.augment.shift_s = args.get_double("augment-shift");
   c.adf.augment.electrode_shift = args.get_double("augment-electrode-shift");
+  c.adf.augment.gain_field_sd = args.get_double("augment-gain-field");
   try {
     c.adf.augment.validate();
   } catch (const ConfigError& e) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "midhmi/core/error.hpp"
 
@@ -15,6 +16,18 @@ void AugmentOptions::validate() const {
   if (!(electrode_shift >= 0 && electrode_shift <= 1000))
     throw ConfigError("augmentation: the electrode shift must be a non-negative number of electrodes (got " +
                       std::to_string(electrode_shift) + ")");
+  if (!(gain_field_sd >= 0 && gain_field_sd <= 2))
+    throw ConfigError("augmentation: the gain field's sd must lie in [0, 2] (got " + std::to_string(gain_field_sd) + ")");
+}
+
+void gain_field(const double* coefficients, int columns, double* log_gain) {
+  for (int j = 0; j < columns; ++j) {
+    const double theta = 2.0 * std::numbers::pi * j / columns;
+    double f = 0;
+    for (int k = 1; k <= kGainFieldHarmonics; ++k)
+      f += coefficients[2 * (k - 1)] * std::cos(k * theta) + coefficients[2 * (k - 1) + 1] * std::sin(k * theta);
+    log_gain[j] = f;
+  }
 }
 
 RingLayout ring_layout(const std::string& layout, int channels, const std::string& source) {
@@ -81,7 +94,8 @@ void Augmenter::fill_batch(const std::vector<WindowRef>& windows, std::size_t be
     const SessionData& s = *windows[i].session;
     const signal::Window& win = s.windows[windows[i].window];
     const int n = int(i - begin);
-    // The draws of a window, always in this order: shift, rotation, gains, noise.
+    // The draws of a window, always in this order: shift, rotation, gains,
+    // gain field, noise (a kind that is off draws nothing).
     const int delta = max_shift_ > 0 ? int(rng_.below(std::uint64_t(2 * max_shift_ + 1))) - max_shift_ : 0;
     const std::size_t first = shifted_start(s, win, l.t, delta);
     window_ = s.aligned->emg.block(Eigen::Index(first), 0, l.t, c).transpose();
@@ -92,6 +106,16 @@ void Augmenter::fill_batch(const std::vector<WindowRef>& windows, std::size_t be
     }
     if (o_.gain_sd > 0)
       for (int ch = 0; ch < c; ++ch) window_.row(ch) *= float(std::exp(o_.gain_sd * rng_.normal()));
+    if (o_.gain_field_sd > 0) {
+      // 2K coefficients of sd sd/sqrt(K): f has sd gain_field_sd at every angle.
+      const RingLayout rings = ring_layout(s.layout, c, s.source);
+      double coefficients[2 * kGainFieldHarmonics];
+      for (double& a : coefficients) a = o_.gain_field_sd / std::sqrt(double(kGainFieldHarmonics)) * rng_.normal();
+      log_gain_.resize(std::size_t(rings.columns));
+      gain_field(coefficients, rings.columns, log_gain_.data());
+      for (int r = 0; r < rings.rows; ++r)
+        for (int j = 0; j < rings.columns; ++j) window_.row(r * rings.columns + j) *= float(std::exp(log_gain_[std::size_t(j)]));
+    }
     if (o_.noise_snr_db != 0) {
       const double ratio = std::pow(10.0, -o_.noise_snr_db / 20.0);
       for (int ch = 0; ch < c; ++ch) {

@@ -391,6 +391,8 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
     const AugmentOptions& a = c.adf.augment;
     provenance["augment"] = {{"gain_sd", a.gain_sd}, {"noise_snr_db", a.noise_snr_db}, {"shift_s", a.shift_s},
                              {"electrode_shift", a.electrode_shift}};
+    // Only when on: a model trained without it keeps its file byte for byte.
+    if (a.gain_field_sd > 0) provenance["augment"]["gain_field_sd"] = a.gain_field_sd;
   }
   out.metrics = {{"split", scored_name}};
   json seconds = json::object();

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/train/augmentation.hpp"
@@ -152,6 +153,60 @@ TEST(Augmentation, ElectrodeShiftRotatesEachRingByInterpolation) {
   }
 }
 
+TEST(Augmentation, GainFieldIsOneSmoothGainAroundTheArmSharedByTheRings) {
+  // The field itself: one harmonic at a time is that harmonic.
+  const double cos1[6] = {1, 0, 0, 0, 0, 0}, sin3[6] = {0, 0, 0, 0, 0, 2};
+  double f[8];
+  gain_field(cos1, 8, f);
+  EXPECT_NEAR(f[0], 1.0, 1e-12);
+  EXPECT_NEAR(f[2], 0.0, 1e-12);
+  EXPECT_NEAR(f[4], -1.0, 1e-12);
+  EXPECT_NEAR(f[1], std::sqrt(0.5), 1e-12);
+  gain_field(sin3, 8, f);
+  EXPECT_NEAR(f[1], 2.0 * std::sin(3.0 * std::numbers::pi / 4.0), 1e-12);
+
+  io::Recording r = ramp_recording(kSegments, kNames, 16, 100.0);
+  r.emg->layout = "2x8";
+  const Dataset d = dataset_of(r);
+  const auto w = all_windows(d.train);
+  const int n = int(w.size());
+  const auto l = nn::train::BatchLayout::make(n, 20, 2);
+  AugmentOptions o;
+  o.gain_field_sd = 0.3;
+  Augmenter a(o, 7, 100.0);
+  const Batch aug = fill(a, w, l);
+  Batch raw;
+  fill_batch(w, 0, std::size_t(n), l, raw.emg, raw.quat);
+  std::vector<double> log_gains;
+  for (int k = 0; k < n; ++k) {
+    double g[16];
+    for (int c = 0; c < 16; ++c) {
+      g[c] = aug.emg(c, l.first(k)) / raw.emg(c, l.first(k));
+      ASSERT_GT(g[c], 0);
+      for (int t = 1; t < 20; ++t) EXPECT_NEAR(aug.emg(c, l.first(k) + t) / raw.emg(c, l.first(k) + t), g[c], 1e-5 * g[c]);
+    }
+    double mean = 0, nyquist = 0;
+    for (int j = 0; j < 8; ++j) {
+      EXPECT_NEAR(g[8 + j], g[j], 1e-5 * g[j]) << "window " << k << ": the two rings differ at column " << j;
+      mean += std::log(g[j]) / 8;
+      nyquist += (j % 2 ? -1 : 1) * std::log(g[j]) / 8;
+      log_gains.push_back(std::log(g[j]));
+    }
+    // Harmonics 1..3 only: no common gain (harmonic 0) and nothing at 4.
+    EXPECT_NEAR(mean, 0.0, 1e-5) << "window " << k;
+    EXPECT_NEAR(nyquist, 0.0, 1e-5) << "window " << k;
+  }
+  double sq = 0;
+  for (double x : log_gains) sq += x * x / double(log_gains.size());
+  EXPECT_NEAR(std::sqrt(sq), 0.3, 0.08) << n << " windows";
+
+  r.emg->layout.clear();  // the field needs to know where the columns are
+  const Dataset no_layout = dataset_of(r);
+  Augmenter b(o, 7, 100.0);
+  const auto wb = all_windows(no_layout.train);
+  EXPECT_THROW(fill(b, wb, l), InputError);
+}
+
 TEST(Augmentation, TheSameSeedDrawsTheSameWindowsAnotherSeedOthers) {
   io::Recording r = active_channel_recording(kSegments, kNames, 8, 100.0, 3);
   r.emg->layout = "1x8";
@@ -163,6 +218,7 @@ TEST(Augmentation, TheSameSeedDrawsTheSameWindowsAnotherSeedOthers) {
   o.noise_snr_db = 20;
   o.shift_s = 0.03;
   o.electrode_shift = 0.5;
+  o.gain_field_sd = 0.2;
   Augmenter a(o, 9, 100.0), b(o, 9, 100.0), c(o, 10, 100.0);
   EXPECT_EQ(fill(a, w, l).emg, fill(b, w, l).emg);
   EXPECT_EQ(fill(a, w, l, 16).emg, fill(b, w, l, 16).emg);  // and the next batch too

@@ -12,7 +12,15 @@
 //   +-electrodes, a fractional rotation of each ring of the recording's
 //   `layout` ("rows x columns", the columns around the arm: "1x8" for the
 //   MYO, "4x16" for the armband) by linear interpolation between
-//   neighbours.
+//   neighbours;
+// - gain field: a gain that varies smoothly around the arm, exp(f(angle))
+//   with f a random trigonometric polynomial of the first three harmonics
+//   (sd of f at every angle: the option), the same on every ring. People
+//   differ less by independent electrodes than by how strong the muscles
+//   are under each part of the armband: a stronger finger flexor raises
+//   the gain of every electrode above it, which moves one grasp's pattern
+//   towards another's (CG towards SG, SG towards LP) the way independent
+//   per-channel gains do not.
 // The draws come from a stream of their own, seeded from the training seed
 // and drawn in window order on the calling thread: the same seed gives the
 // same windows at every thread count, and with every kind off nothing is
@@ -32,7 +40,10 @@ struct AugmentOptions {
   double noise_snr_db = 0.0;      ///< SNR of the added noise in dB (0: off)
   double shift_s = 0.0;           ///< largest time shift of a window (0: off)
   double electrode_shift = 0.0;   ///< largest rotation around the arm, in electrodes (0: off)
-  bool active() const noexcept { return gain_sd > 0 || noise_snr_db != 0 || shift_s > 0 || electrode_shift > 0; }
+  double gain_field_sd = 0.0;     ///< sd of the natural log of the gain field around the arm (0: off)
+  bool active() const noexcept {
+    return gain_sd > 0 || noise_snr_db != 0 || shift_s > 0 || electrode_shift > 0 || gain_field_sd > 0;
+  }
   /// ConfigError naming the option with a value out of range.
   void validate() const;
 };
@@ -51,6 +62,16 @@ RingLayout ring_layout(const std::string& layout, int channels, const std::strin
 /// x, y: C x T windows.
 void rotate_rings(const nn::Mat<float>& x, const RingLayout& rings, double electrodes, nn::Mat<float>& y);
 
+/// Harmonics of the gain field around the arm: 3 keeps it smooth over a
+/// muscle's width (about a quarter of the forearm) and below the Nyquist
+/// limit of the MYO's 8 electrodes.
+inline constexpr int kGainFieldHarmonics = 3;
+
+/// Natural log of the gain field at every column of a ring of `columns`:
+/// sum over k = 1..K of a_k cos(k theta) + b_k sin(k theta), theta the
+/// column's angle, a and b the 2K `coefficients` (a_1, b_1, a_2, ...).
+void gain_field(const double* coefficients, int columns, double* log_gain);
+
 class Augmenter {
  public:
   Augmenter(const AugmentOptions& options, std::uint64_t seed, double rate_hz);
@@ -66,6 +87,7 @@ class Augmenter {
   Rng rng_;
   int max_shift_ = 0;
   nn::Mat<float> window_, rotated_;
+  std::vector<double> log_gain_;
 };
 
 }  // namespace midhmi::train
