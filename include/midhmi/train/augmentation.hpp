@@ -62,9 +62,9 @@ RingLayout ring_layout(const std::string& layout, int channels, const std::strin
 /// x, y: C x T windows.
 void rotate_rings(const nn::Mat<float>& x, const RingLayout& rings, double electrodes, nn::Mat<float>& y);
 
-/// Harmonics of the gain field around the arm: 3 keeps it smooth over a
-/// muscle's width (about a quarter of the forearm) and below the Nyquist
-/// limit of the MYO's 8 electrodes.
+/// Harmonics of the gain field around the arm: with 3 its narrowest bumps
+/// span a sixth of the ring (60°), about a muscle group's reach on the
+/// skin, and it stays below the Nyquist limit of the MYO's 8 electrodes.
 inline constexpr int kGainFieldHarmonics = 3;
 
 /// Natural log of the gain field at every column of a ring of `columns`:
