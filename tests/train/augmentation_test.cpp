@@ -39,6 +39,21 @@ Batch fill(Augmenter& a, const std::vector<WindowRef>& w, const nn::train::Batch
   return b;
 }
 
+// Every training window of `d` in one batch, augmented and as recorded.
+struct AugmentedAndRaw {
+  int n = 0;
+  nn::train::BatchLayout l;
+  Batch aug, raw;
+};
+AugmentedAndRaw augment_all(const Dataset& d, const AugmentOptions& o, std::uint64_t seed) {
+  const auto w = all_windows(d.train);
+  AugmentedAndRaw r{int(w.size()), nn::train::BatchLayout::make(int(w.size()), 20, 2), {}, {}};
+  Augmenter a(o, seed, 100.0);
+  r.aug = fill(a, w, r.l);
+  fill_batch(w, 0, w.size(), r.l, r.raw.emg, r.raw.quat);
+  return r;
+}
+
 TEST(Augmentation, OffChangesNothing) {
   const io::Recording r = active_channel_recording(kSegments, kNames, 8, 100.0, 1);
   const Dataset d = dataset_of(r);
@@ -80,16 +95,9 @@ TEST(Augmentation, GainScalesEachChannelOfAWindowByOnePositiveFactor) {
 
 TEST(Augmentation, NoiseHasTheAskedSignalToNoiseRatio) {
   const io::Recording r = active_channel_recording(kSegments, kNames, 3, 100.0, 2);
-  const Dataset d = dataset_of(r);
-  const auto w = all_windows(d.train);
-  const int n = int(w.size());
-  const auto l = nn::train::BatchLayout::make(n, 20, 2);
   AugmentOptions o;
   o.noise_snr_db = 10.0;
-  Augmenter a(o, 6, 100.0);
-  const Batch aug = fill(a, w, l);
-  Batch raw;
-  fill_batch(w, 0, std::size_t(n), l, raw.emg, raw.quat);
+  const auto [n, l, aug, raw] = augment_all(dataset_of(r), o, 6);
   double signal = 0, noise = 0;
   for (int k = 0; k < n; ++k)
     for (int c = 0; c < 3; ++c) {
@@ -167,16 +175,9 @@ TEST(Augmentation, GainFieldIsOneSmoothGainAroundTheArmSharedByTheRings) {
 
   io::Recording r = ramp_recording(kSegments, kNames, 16, 100.0);
   r.emg->layout = "2x8";
-  const Dataset d = dataset_of(r);
-  const auto w = all_windows(d.train);
-  const int n = int(w.size());
-  const auto l = nn::train::BatchLayout::make(n, 20, 2);
   AugmentOptions o;
   o.gain_field_sd = 0.3;
-  Augmenter a(o, 7, 100.0);
-  const Batch aug = fill(a, w, l);
-  Batch raw;
-  fill_batch(w, 0, std::size_t(n), l, raw.emg, raw.quat);
+  const auto [n, l, aug, raw] = augment_all(dataset_of(r), o, 7);
   std::vector<double> log_gains;
   for (int k = 0; k < n; ++k) {
     double g[16];
