@@ -99,16 +99,16 @@ void Augmenter::fill_batch(const std::vector<WindowRef>& windows, std::size_t be
     const int delta = max_shift_ > 0 ? int(rng_.below(std::uint64_t(2 * max_shift_ + 1))) - max_shift_ : 0;
     const std::size_t first = shifted_start(s, win, l.t, delta);
     window_ = s.aligned->emg.block(Eigen::Index(first), 0, l.t, c).transpose();
+    const RingLayout rings = o_.needs_layout() ? ring_layout(s.layout, c, s.source) : RingLayout{};
     if (o_.electrode_shift > 0) {
       const double turn = rng_.uniform(-o_.electrode_shift, o_.electrode_shift);
-      rotate_rings(window_, ring_layout(s.layout, c, s.source), turn, rotated_);
+      rotate_rings(window_, rings, turn, rotated_);
       window_.swap(rotated_);
     }
     if (o_.gain_sd > 0)
       for (int ch = 0; ch < c; ++ch) window_.row(ch) *= float(std::exp(o_.gain_sd * rng_.normal()));
     if (o_.gain_field_sd > 0) {
       // 2K coefficients of sd sd/sqrt(K): f has sd gain_field_sd at every angle.
-      const RingLayout rings = ring_layout(s.layout, c, s.source);
       double coefficients[2 * kGainFieldHarmonics];
       for (double& a : coefficients) a = o_.gain_field_sd / std::sqrt(double(kGainFieldHarmonics)) * rng_.normal();
       log_gain_.resize(std::size_t(rings.columns));

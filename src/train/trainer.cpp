@@ -224,7 +224,7 @@ NetworkReport train_adf(AdfNetTrain<float>& net, const Dataset& d, const AdfTrai
   Rng rng(seed);
   net.set_dropout_seed(rng.fork());
   Augmenter augment(o.augment, seed, d.rate_hz);
-  if (o.augment.electrode_shift > 0 || o.augment.gain_field_sd > 0)
+  if (o.augment.needs_layout())
     for (const auto& s : d.train) ring_layout(s.layout, s.aligned->channels(), s.source);  // refused before any epoch
   NetworkReport rep;
   rep.train_items = long(train.size());

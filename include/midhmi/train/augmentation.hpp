@@ -44,6 +44,8 @@ struct AugmentOptions {
   bool active() const noexcept {
     return gain_sd > 0 || noise_snr_db != 0 || shift_s > 0 || electrode_shift > 0 || gain_field_sd > 0;
   }
+  /// Whether a kind needs the recording's electrode `layout` (its rings).
+  bool needs_layout() const noexcept { return electrode_shift > 0 || gain_field_sd > 0; }
   /// ConfigError naming the option with a value out of range.
   void validate() const;
 };
