@@ -11,6 +11,7 @@ int run_import(int argc, char** argv);
 int run_probe(int argc, char** argv);
 int run_decode(int argc, char** argv);
 int run_train(int argc, char** argv);
+int run_adapt(int argc, char** argv);
 int run_replay(int argc, char** argv);
 int run_serve(int argc, char** argv);
 int run_report(int argc, char** argv);

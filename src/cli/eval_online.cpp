@@ -37,6 +37,8 @@ int run_eval_online(int argc, char** argv) {
   add_simulation_options(args, {.grasp_s = "8", .rest_s = "3", .repetitions = "2", .one_seed = false});
   args.option("force-policies", "P,P,...", "force policies to compare (latch, settled, continuous, smoothed)", "")
       .option("estimators", "E,E,...", "position estimators to compare (soft-zupt, ekf)", "")
+      .flag("adapt-statistics", "adapt the model to each person first, without labels, on a second session of theirs "
+            "(midhmi adapt)")
       .option("json", "FILE.json", "every session's metrics and the summaries")
       .option("markdown", "FILE.md", "the table, also printed on stdout");
   add_decoder_options(args);
@@ -50,6 +52,7 @@ int run_eval_online(int argc, char** argv) {
   o.simulation = simulation_options(args);
   o.people = int(args.get_int("people"));
   o.first_subject = int(args.get_int("first-subject"));
+  o.adapt_statistics = args.has("adapt-statistics");
   o.seeds.clear();
   for (const auto& s : split_list(args.get("seeds"))) o.seeds.push_back(std::uint64_t(std::stoull(s)));
   if (o.people < 1 || o.seeds.empty()) throw UsageError("--people must be at least 1 and --seeds name at least one seed");

@@ -36,6 +36,7 @@ const std::vector<Command>& commands() {
       {"eval-online", "what reaches the robot, over simulated people a model never saw", midhmi::cli::run_eval_online},
       {"probe", "decode a raw byte capture (LP-BUS, MYO, armband stream) to CSV", midhmi::cli::run_probe},
       {"train", "train ADF-Net, the MCF-Nets and the stationarity MLP on recordings", midhmi::cli::run_train},
+      {"adapt", "adapt a trained model to a new user without labels (BatchNorm statistics)", midhmi::cli::run_adapt},
       {"replay", "stream a recording over TCP/UDP as the devices would", midhmi::cli::run_replay},
       {"serve", "the online interface: device streams in, teleop commands out", midhmi::cli::run_serve},
       {"keygen", "write a new key file for authenticated device streams and commands", midhmi::cli::run_keygen},

@@ -9,6 +9,7 @@
 #include "midhmi/eval/session_calibration.hpp"
 #include "midhmi/models/model_file.hpp"
 #include "midhmi/online/recording_player.hpp"
+#include "midhmi/train/statistics_adaptation.hpp"
 
 namespace midhmi::eval {
 namespace {
@@ -87,8 +88,13 @@ OnlineEvaluation evaluate_online(const std::filesystem::path& model, const Onlin
   e.description = std::to_string(o.people * int(o.seeds.size())) + " unseen simulated people (S" + std::to_string(o.first_subject) +
                   "-S" + std::to_string(o.first_subject + o.people - 1) + ", seeds";
   for (std::size_t k = 0; k < o.seeds.size(); ++k) e.description += (k ? ", " : " ") + std::to_string(o.seeds[k]);
-  e.description += "; " + std::to_string(o.simulation.plan.repetitions) + " x " + format_number(o.simulation.plan.grasp_s) + " s grasps)";
-  (void)models::Model<float>::load(model);  // fails here, before any simulation, when the file cannot be read
+  e.description += "; " + std::to_string(o.simulation.plan.repetitions) + " x " + format_number(o.simulation.plan.grasp_s) + " s grasps";
+  if (o.adapt_statistics) e.description += "; each adapted without labels on a second session";
+  e.description += ")";
+  const io::SafetensorsFile shipped = io::SafetensorsFile::read(model);
+  (void)models::Model<float>::from_file(shipped);  // fails here, before any simulation, when the file cannot be read
+  const std::optional<train::ParentModel> parent =
+      o.adapt_statistics ? std::optional<train::ParentModel>(train::ParentModel::read(model)) : std::nullopt;
   const int total = int(o.seeds.size()) * o.people * int(o.variants.size());
   int done = 0;
   for (std::uint64_t seed : o.seeds) {
@@ -98,11 +104,18 @@ OnlineEvaluation evaluate_online(const std::filesystem::path& model, const Onlin
       const int subject = o.first_subject + p;
       const io::Recording r = sim::simulate_session(so, sim::study_subject(seed, subject), 1);
       const std::optional<Quatd> q_offset = o.calibration_s > 0 ? session_q_offset(r, o.calibration_s) : std::nullopt;
+      io::SafetensorsFile file = shipped;
+      if (parent) {
+        train::RecordingSet second;
+        second.recordings.push_back(sim::simulate_session(so, sim::study_subject(seed, subject), 2));
+        second.sources.push_back("S" + std::to_string(subject) + "_session2 (seed " + std::to_string(seed) + ")");
+        file = io::SafetensorsFile::parse(train::adapt_statistics(*parent, second).file.bytes(), "adapted " + model.filename().string());
+      }
       for (const auto& v : o.variants) {
         DecoderOptions options = v.options;
         if (q_offset && !options.q_offset) options.q_offset = q_offset;
         options.hand_pose = r.imu_hand && r.imu_hand->size() > 0;
-        Decoder d(models::Model<float>::load(model), options);
+        Decoder d(models::Model<float>::from_file(file), options);
         std::vector<DecodedWindow> kept;
         online::play_recording(d, r, [&](const DecoderOutput& out) { kept.push_back(DecodedWindow::of(out)); }, "simulated session");
         const double window_s = d.window_length() / d.emg_rate_hz();

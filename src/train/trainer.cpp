@@ -168,6 +168,17 @@ int argmax(const Eigen::Ref<const nn::Mat<float>>& logits, Eigen::Index col) {
 
 // ------------------------------------------------------------------ ADF-Net
 
+void recompute_adf_statistics(AdfNetTrain<float>& net, const std::vector<WindowRef>& windows, std::size_t batches,
+                              std::size_t batch, const signal::WindowSamples& samples) {
+  nn::Mat<float> emg, quat;
+  recompute_batchnorm(net, batches, [&](std::size_t k) {
+    const std::size_t b = k * batch, e = std::min(windows.size(), b + batch);
+    const BatchLayout l = net.layout(int(e - b), samples.length);
+    fill_batch(windows, b, e, l, emg, quat);
+    net.forward(emg, quat, l);
+  });
+}
+
 std::vector<int> predict_adf(AdfNetTrain<float>& net, const std::vector<WindowRef>& windows,
                              const signal::WindowSamples& samples) {
   net.set_training(false);
@@ -251,16 +262,10 @@ NetworkReport train_adf(AdfNetTrain<float>& net, const Dataset& d, const AdfTrai
       net.backward(ce.grad.cast<float>());
       opt.step();
     }
-    if (!frozen) {  // every BatchNorm of ADF-Net is in the feature extractors, whose statistics a frozen part keeps
+    if (!frozen)  // every BatchNorm of ADF-Net is in the feature extractors, whose statistics a frozen part keeps
       // The epoch's shuffled order: a sample of the training windows.
-      const std::size_t nb = std::max<std::size_t>(1, std::min(train.size(), kBatchNormWindows) / batch);
-      recompute_batchnorm(net, nb, [&](std::size_t k) {
-        const std::size_t b = k * batch, e = std::min(train.size(), b + batch);
-        const BatchLayout l = net.layout(int(e - b), d.samples.length);
-        fill_batch(train, b, e, l, emg, quat);
-        net.forward(emg, quat, l);
-      });
-    }
+      recompute_adf_statistics(net, train, std::max<std::size_t>(1, std::min(train.size(), kBatchNormWindows) / batch), batch,
+                               d.samples);
     const double val_ca = accuracy(val, predict_adf(net, val, d.samples));
     return EpochScores{loss_sum / double(train.size()), double(right) / double(train.size()), val_ca,
                        double(train.size() + val.size())};

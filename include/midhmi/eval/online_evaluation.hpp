@@ -5,6 +5,7 @@
 // and decoded sample by sample through the Decoder under one or more
 // option sets (force policies, position estimators), then scored by
 // eval::decode_metrics; the figures as mean ± sample sd over the sessions.
+// Optionally each person's model is first adapted to them without labels.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -31,6 +32,10 @@ struct OnlineEvaluationOptions {
   int first_subject = 11;                       ///< ids first_subject, first_subject + 1, ...
   std::vector<std::uint64_t> seeds = {4242, 4343};
   double calibration_s = 30.0;                  ///< q_offset from this much of each session (0: the model file's)
+  /// Each person's model first adapted to them without labels
+  /// (train::adapt_statistics) on a second session of theirs: the armband
+  /// donned again, the same plan; the first session is decoded as without.
+  bool adapt_statistics = false;
   std::vector<DecodeVariant> variants;          ///< at least one
 };
 

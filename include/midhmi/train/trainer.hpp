@@ -90,6 +90,15 @@ NetworkReport train_adf(AdfNetTrain<float>& net, const Dataset& data, const AdfT
 std::vector<int> predict_adf(AdfNetTrain<float>& net, const std::vector<WindowRef>& windows,
                              const signal::WindowSamples& samples);
 
+/// ADF-Net's BatchNorm running statistics recomputed with its current
+/// weights: every statistic reset, then the plain average over training-mode
+/// forwards of the first `batches` batches of `batch` consecutive windows
+/// (PyTorch's momentum=None); no weight changes, eval mode after. The
+/// windows should be shuffled: each batch is normalised by its own
+/// statistics on the way to the next BatchNorm, as in training.
+void recompute_adf_statistics(AdfNetTrain<float>& net, const std::vector<WindowRef>& windows, std::size_t batches,
+                              std::size_t batch, const signal::WindowSamples& samples);
+
 /// Sequences of `length` consecutive windows of one gesture (consecutive
 /// in time within one label interval), in time order.
 std::vector<std::vector<WindowRef>> gesture_sequences(const std::vector<SessionData>& split, int gesture, int length);
