@@ -19,12 +19,12 @@ int run_eval_transfer(int argc, char** argv) {
   Args args("eval-transfer",
             "The Myo Armband Dataset's evaluation group, per subject: ADF-Net (1) trained from scratch on training0, (2) "
             "pre-trained (--parent) and adapted on training0, (3) pre-trained only, (4) adapted on the first cycle of "
-            "training0, beside LDA and the random forest on the same windows (on training0, and on its first cycle); each "
+            "training0, (5) pre-trained with its BatchNorm statistics re-estimated on training0 without its labels (midhmi adapt), beside LDA and the random forest on the same windows (on training0, and on its first cycle); each "
             "tested on Test0 and Test1. The architecture, window and preprocessing are the parent's (scripts/pretrain-myo.sh "
             "builds one per window setting).");
   args.required("data", "DIR", "the evaluation group (e.g. ../shared/data/myo-armband-evaluation)")
       .required("parent", "MODEL.safetensors", "the pre-trained model")
-      .option("rows", "LIST", "which of the rows 1-4", "1,2,3,4")
+      .option("rows", "LIST", "which of the rows 1-5", "1,2,3,4,5")
       .option("subjects", "LIST", "only these subjects (e.g. Female0,Male3)")
       .option("scratch-epochs", "N", "row 1's epochs (default: --epochs)")
       .option("adapt-epochs", "N", "rows 2 and 4's epochs (default: --epochs)")
@@ -46,7 +46,7 @@ int run_eval_transfer(int argc, char** argv) {
   if (s.first_cycle < 1) throw UsageError("--first-cycle must be at least 1");
   s.rows.clear();
   for (const auto& r : args.get_list("rows")) {
-    if (r != "1" && r != "2" && r != "3" && r != "4") throw UsageError("--rows: '" + r + "' is not one of 1, 2, 3, 4");
+    if (r.size() != 1 || r[0] < '1' || r[0] > '5') throw UsageError("--rows: '" + r + "' is not one of 1, 2, 3, 4, 5");
     s.rows.push_back(std::stoi(r));
   }
   s.classifiers = args.get_list("classifiers");

@@ -7,6 +7,7 @@
 #include "midhmi/train/baselines.hpp"
 #include "midhmi/train/per_recording.hpp"
 #include "midhmi/train/export.hpp"
+#include "midhmi/train/statistics_adaptation.hpp"
 
 namespace midhmi::eval {
 namespace {
@@ -47,15 +48,16 @@ void baselines(std::vector<BaselineResult>& out, const BaselineSubject& b, const
   for (const auto& name : s.classifiers) add_per_recording(out, b, name + suffix, data, r.at(name).at("per_recording"));
 }
 
-// Row 3: the parent as it is, on the subject's test windows.
-void pretrained_only(std::vector<BaselineResult>& out, const BaselineSubject& b, const train::TrainData& data,
-                     const train::TrainConfig& c) {
+// Rows 3 and 5: a model's ADF-Net as it is (the parent's, or the parent's
+// with the subject's statistics), on the subject's test windows.
+void as_it_is(std::vector<BaselineResult>& out, const BaselineSubject& b, const train::TrainData& data,
+              const train::TrainConfig& c, const io::SafetensorsFile& file, const char* row) {
   const train::ParentModel& parent = c.init->parent;
   train::TrainConfig dc = c;
   dc.validation_tail = 0;
   const train::Dataset d = train::build_training_dataset(data, dc, false);
   train::AdfNetTrain<float> net(models::AdfConfig::from_json(parent.metadata.networks.at("adf"), "adf"), 1);
-  train::read_tensors(parent.file, net.state_dict());
+  train::read_tensors(file, net.state_dict());
   const auto windows = train::all_windows(d.test);
   const auto predicted = train::predict_adf(net, windows, d.samples);
   for (std::size_t k = 0; k < d.test.size(); ++k) {
@@ -65,7 +67,7 @@ void pretrained_only(std::vector<BaselineResult>& out, const BaselineSubject& b,
       right += predicted[i] == windows[i].session->windows[windows[i].window].gesture;
       ++n;
     }
-    out.push_back({b.name, kPretrainedOnly, b.tests[k].session, n ? double(right) / double(n) : 0.0, std::size_t(n)});
+    out.push_back({b.name, row, b.tests[k].session, n ? double(right) / double(n) : 0.0, std::size_t(n)});
   }
 }
 
@@ -121,7 +123,15 @@ std::vector<BaselineResult> run_transfer(const std::vector<BaselineSubject>& sub
       add_per_recording(out, b, kAdapted, full, m.metrics.at("gesture").at("per_recording"));
       tell(b.name + ": row 2 in " + std::to_string(int(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())) + " s");
     }
-    if (wants(s, 3)) pretrained_only(out, b, full, arch);
+    if (wants(s, 3)) as_it_is(out, b, full, arch, arch.init->parent.file, kPretrainedOnly);
+    if (wants(s, 5)) {
+      train::StatisticsAdaptationOptions o;
+      o.seed = arch.seed;
+      o.threads = arch.threads;
+      const auto adapted = io::SafetensorsFile::parse(train::adapt_statistics(arch.init->parent, full.train, o).file.bytes(),
+                                                      b.name + " (statistics adapted)");
+      as_it_is(out, b, full, arch, adapted, kStatistics);
+    }
     if (wants(s, 4)) {
       const auto t0 = std::chrono::steady_clock::now();
       const train::TrainData cycle = data_of(b, first_repetitions(b.train, s.first_cycle));

@@ -13,6 +13,7 @@
 #include "bindings.hpp"
 #include "json_convert.hpp"
 #include "midhmi/io/recording_file.hpp"
+#include "midhmi/train/statistics_adaptation.hpp"
 #include "midhmi/train/train_model.hpp"
 #include "options.hpp"
 #include "quaternions.hpp"
@@ -404,6 +405,26 @@ void bind_training(py::module_& m) {
       },
       py::kw_only(), py::arg("train") = py::none(), py::arg("validation") = py::none(), py::arg("test") = py::none(),
       py::arg("data") = py::none(), py::arg("progress") = py::none(), py::arg("notice") = py::none(), doc.c_str());
+
+  m.def(
+      "adapt_statistics",
+      [](const std::filesystem::path& model, py::handle recordings, std::uint64_t seed, int threads) {
+        const train::RecordingSet set = recording_set(recordings, "recordings");
+        if (threads < 1) throw ConfigError("adapt_statistics: threads must be at least 1");
+        py::gil_scoped_release unlocked;
+        const train::ParentModel parent = train::ParentModel::read(model);
+        train::StatisticsAdaptationOptions o;
+        o.seed = seed;
+        o.threads = threads;
+        const auto bytes = train::adapt_statistics(parent, set, o).file.bytes();
+        py::gil_scoped_acquire locked;
+        return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+      },
+      py::arg("model"), py::arg("recordings"), py::kw_only(), py::arg("seed") = 1, py::arg("threads") = 1,
+      "A trained model adapted to a new user without labels, as `midhmi adapt` (docs/training.md): ADF-Net's BatchNorm\n"
+      "statistics re-estimated on the user's recordings (paths or midhmi.Recording; labels are not read), every weight\n"
+      "kept. Returns the model file's bytes:\n"
+      "    open(\"me.safetensors\", \"wb\").write(midhmi.adapt_statistics(\"default.safetensors\", [\"warmup.h5\"]))");
 
   py::class_<PyTrainingSet>(m, "TrainingSet",
                             "The windows `midhmi train` trains on (train::build_dataset: the Decoder's alignment, the model's\n"

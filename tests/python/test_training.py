@@ -91,3 +91,23 @@ def test_the_training_windows_are_the_recordings_samples(myo_sessions):
     assert len(s.windows("validation")["gesture"]) > 0 and s.sources["validation"] == [myo_sessions[2]]
     with pytest.raises(midhmi.ConfigError, match="unknown split 'val'"):
         s.windows("val")
+
+
+def test_adapt_statistics_writes_what_the_command_line_writes(myo_sessions, tmp_path):
+    """midhmi.adapt_statistics() is `midhmi adapt`: the same bytes, from a path or a Recording without labels."""
+    parent = tmp_path / "parent.safetensors"
+    run_cli("train", "--train", ",".join(myo_sessions[:2]), "--out", parent, "--epochs", 1, "--force-epochs", 1,
+            "--zupt-epochs", 1, "--hidden", 16, "--lstm-hidden", 16, "--seed", 4, "--threads", 2, "--quiet")
+    run_cli("adapt", "--model", parent, "--recording", myo_sessions[4], "--out", tmp_path / "cli.safetensors", "--quiet")
+    adapted = midhmi.adapt_statistics(parent, [myo_sessions[4]])
+    assert adapted == (tmp_path / "cli.safetensors").read_bytes()
+    r = midhmi.read_recording(myo_sessions[4])
+    r.labels = None
+    unlabelled = midhmi.adapt_statistics(parent, [r])
+    (tmp_path / "py.safetensors").write_bytes(unlabelled)
+    meta = midhmi.model_metadata(tmp_path / "py.safetensors")
+    assert meta["statistics_adaptation"]["parent"]["file"] == "parent.safetensors"
+    assert meta["statistics_adaptation"]["windows"] > 100
+    assert midhmi.Decoder(tmp_path / "py.safetensors").class_names == meta["networks"]["adf"]["classes"]
+    with pytest.raises(midhmi.InputError, match="no recordings"):
+        midhmi.adapt_statistics(parent, [])

@@ -90,7 +90,9 @@ TEST_F(StatisticsAdaptationTest, OnlyAdfNetsBatchNormStatisticsChange) {
     EXPECT_EQ(u.dtype, t.dtype) << t.name;
     EXPECT_EQ(u.shape, t.shape) << t.name;
     if (is_adf_statistic(t.name)) {
-      if (!t.name.ends_with(".num_batches_tracked")) EXPECT_NE(bytes_of(u), bytes_of(t)) << t.name;
+      if (!t.name.ends_with(".num_batches_tracked")) {
+        EXPECT_NE(bytes_of(u), bytes_of(t)) << t.name;
+      }
       ++statistics;
     } else {
       EXPECT_EQ(bytes_of(u), bytes_of(t)) << t.name;  // weights, normalisation, MCF-Nets: byte for byte
@@ -149,7 +151,9 @@ TEST_F(StatisticsAdaptationTest, LabelsAreNotReadAndAdaptingAgainChangesNothing)
   const io::SafetensorsFile twice = adapted(ParentModel::read(path), user);
   for (const io::TensorView& t : labelled.tensors()) {
     EXPECT_EQ(bytes_of(plain.at(t.name)), bytes_of(t)) << t.name;
-    if (!t.name.ends_with(".num_batches_tracked")) EXPECT_EQ(bytes_of(twice.at(t.name)), bytes_of(t)) << t.name;
+    if (!t.name.ends_with(".num_batches_tracked")) {
+      EXPECT_EQ(bytes_of(twice.at(t.name)), bytes_of(t)) << t.name;
+    }
   }
 }
 

@@ -5,6 +5,8 @@
 //   2. pre-trained on the pre-training group (the parent), adapted on training0;
 //   3. pre-trained only: a new user with no calibration at all;
 //   4. adapted on the first cycle of training0 only (its first repetitions),
+//   5. the parent's BatchNorm statistics re-estimated on training0, its
+//      labels unread (train::adapt_statistics: a new user without labels),
 // beside the classical baselines on the same windows (on all of training0,
 // and on the same first cycle), each tested on Test0 and Test1.
 #include <functional>
@@ -24,7 +26,7 @@ struct TransferSetup {
   int scratch_epochs = 0;                      ///< row 1 (0: config's)
   int adapt_epochs = 0;                        ///< rows 2 and 4 (0: config's)
   int first_cycle = 7;                         ///< row 4: the repetitions of training0 it sees
-  std::vector<int> rows = {1, 2, 3, 4};
+  std::vector<int> rows = {1, 2, 3, 4, 5};
   std::vector<std::string> classifiers = {"LDA", "RF"};
   signal::FeatureThresholds thresholds{1.0, 1.0};
 };
@@ -34,6 +36,7 @@ inline const char* kScratch = "1. ADF-Net from scratch";
 inline const char* kAdapted = "2. pre-trained + adapted on training0";
 inline const char* kPretrainedOnly = "3. pre-trained only";
 inline const char* kFirstCycle = "4. adapted on the first cycle";
+inline const char* kStatistics = "5. pre-trained, statistics of training0 (no labels)";
 
 /// The first `repetitions` labelled intervals of a recording and its samples
 /// up to the end of the last of them. InputError when it has fewer.
