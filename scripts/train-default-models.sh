@@ -42,5 +42,9 @@ sessions() {  # the two sessions of each person, comma-separated
 # What reaches the robot over ten people neither saw, with the Decoder's
 # defaults: `midhmi demo` prints these figures beside its own session.
 "$midhmi" eval-online --model "$out/default-midhmi.safetensors" --json "$out/default-midhmi.online.json" >/dev/null
+# The same people, each adapted to without labels first (midhmi adapt on a
+# second, unlabelled session of theirs).
+"$midhmi" eval-online --model "$out/default-midhmi.safetensors" --adapt-statistics \
+  --json "$out/default-midhmi.adapted.online.json" >/dev/null
 
 rm -rf "$data"

@@ -120,11 +120,13 @@ void print_table(std::ostream& os, const eval::DecodeMetrics& m, const std::vect
      << num(session_s, "%.0f s") << ")\n";
 }
 
-// The model's multi-subject evaluation (M.online.json beside
-// M.safetensors, from `midhmi eval-online --json`), if it has one.
-std::optional<std::pair<std::filesystem::path, nlohmann::json>> stored_online_evaluation(const std::filesystem::path& model) {
+// The model's multi-subject evaluation (M<suffix> beside M.safetensors,
+// from `midhmi eval-online --json`), if it has one: ".online.json" as
+// shipped, ".adapted.online.json" each person adapted first (--adapt-statistics).
+std::optional<std::pair<std::filesystem::path, nlohmann::json>> stored_online_evaluation(const std::filesystem::path& model,
+                                                                                         const std::string& suffix) {
   std::filesystem::path p = model;
-  p.replace_extension(".online.json");
+  p.replace_extension(suffix);
   std::ifstream in(p);
   if (!in) return std::nullopt;
   try {
@@ -204,12 +206,13 @@ int run_demo(int argc, char** argv) {
   // The same figures over many people the model never saw, as measured
   // when the model was made (`make default-models` runs midhmi eval-online):
   // one session is one draw.
-  if (auto stored = stored_online_evaluation(model)) {
-    const auto& [path, j] = *stored;
-    std::cout << "\n## The same over " << j.value("description", std::string("unseen simulated people")) << " ("
-              << path.filename().string() << ")\n\n"
-              << eval::OnlineEvaluation::summaries_from_json(j, path.string()).markdown();
-  }
+  for (const char* suffix : {".online.json", ".adapted.online.json"})
+    if (auto stored = stored_online_evaluation(model, suffix)) {
+      const auto& [path, j] = *stored;
+      std::cout << "\n## The same over " << j.value("description", std::string("unseen simulated people")) << " ("
+                << path.filename().string() << ")\n\n"
+                << eval::OnlineEvaluation::summaries_from_json(j, path.string()).markdown();
+    }
 
   report::ReportOptions ro;
   ro.title = "midhmi demo: simulated subject " + r.subject;
