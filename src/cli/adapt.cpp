@@ -7,6 +7,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "training_data.hpp"
+#include "midhmi/core/number_format.hpp"
 #include "midhmi/train/statistics_adaptation.hpp"
 
 namespace midhmi::cli {
@@ -19,6 +20,8 @@ int run_adapt(int argc, char** argv) {
   args.required("model", "MODEL.safetensors", "the trained model (for example models/default-midhmi.safetensors)")
       .required("recording", "FILES_OR_DIRS", "the user's recordings (.h5), labelled or not")
       .required("out", "ADAPTED.safetensors", "the adapted model file to write")
+      .option("max-rest-share", "F", "at most this share of the windows is rest (as the model reads them); more are left out",
+              format_number(train::StatisticsAdaptationOptions{}.max_rest_share))
       .option("seed", "N", "the shuffle of the windows into batches", "1")
       .option("threads", "N", "worker threads", "1")
       .flag("quiet", "no summary line");
@@ -30,15 +33,20 @@ int run_adapt(int argc, char** argv) {
   train::StatisticsAdaptationOptions o;
   o.seed = std::uint64_t(args.get_int("seed"));
   o.threads = int(args.get_int("threads"));
+  o.max_rest_share = args.get_double("max-rest-share");
+  if (!(o.max_rest_share > 0 && o.max_rest_share < 1)) throw UsageError("--max-rest-share must lie in (0, 1)");
   if (o.threads < 1) throw UsageError("--threads must be at least 1");
   const train::ParentModel parent = train::ParentModel::read(args.get("model"));
   const train::RecordingSet recordings = read_recordings(args.get_list("recording"), "--recording");
   train::StatisticsAdaptation a = train::adapt_statistics(parent, recordings, o);
   a.file.write(args.get("out"));
   if (!args.has("quiet")) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "midhmi adapt: wrote %s; %d BatchNorm layers of ADF-Net re-estimated on %ld windows (%.0f s of sEMG, %zu recordings)\n",
-                  args.get("out").c_str(), a.batchnorms, a.windows, a.seconds, recordings.recordings.size());
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "midhmi adapt: wrote %s; %d BatchNorm layers of ADF-Net re-estimated on %ld windows (%.0f s of sEMG, %zu "
+                  "recordings; %.0f %% of the windows read as rest, %ld of them left out; activity ratio %.1f)\n",
+                  args.get("out").c_str(), a.batchnorms, a.windows, a.seconds, recordings.recordings.size(), 100.0 * a.rest_share,
+                  a.rest_left_out, a.activity_ratio);
     std::cerr << buf;
   }
   return 0;

@@ -408,7 +408,7 @@ void bind_training(py::module_& m) {
 
   m.def(
       "adapt_statistics",
-      [](const std::filesystem::path& model, py::handle recordings, std::uint64_t seed, int threads) {
+      [](const std::filesystem::path& model, py::handle recordings, std::uint64_t seed, int threads, double max_rest_share) {
         const train::RecordingSet set = recording_set(recordings, "recordings");
         if (threads < 1) throw ConfigError("adapt_statistics: threads must be at least 1");
         py::gil_scoped_release unlocked;
@@ -416,11 +416,13 @@ void bind_training(py::module_& m) {
         train::StatisticsAdaptationOptions o;
         o.seed = seed;
         o.threads = threads;
+        o.max_rest_share = max_rest_share;
         const auto bytes = train::adapt_statistics(parent, set, o).file.bytes();
         py::gil_scoped_acquire locked;
         return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
       },
       py::arg("model"), py::arg("recordings"), py::kw_only(), py::arg("seed") = 1, py::arg("threads") = 1,
+      py::arg("max_rest_share") = train::StatisticsAdaptationOptions{}.max_rest_share,
       "A trained model adapted to a new user without labels, as `midhmi adapt` (docs/training.md): ADF-Net's BatchNorm\n"
       "statistics re-estimated on the user's recordings (paths or midhmi.Recording; labels are not read), every weight\n"
       "kept. Returns the model file's bytes:\n"

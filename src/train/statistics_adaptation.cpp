@@ -5,6 +5,8 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/number_format.hpp"
 #include "midhmi/core/random.hpp"
+#include "midhmi/core/rest_class.hpp"
+#include "midhmi/core/statistics.hpp"
 #include "midhmi/core/thread_pool.hpp"
 #include "midhmi/models/network_config.hpp"
 #include "midhmi/signal/aligned_session.hpp"
@@ -22,6 +24,13 @@ std::string name_of(const RecordingSet& set, std::size_t i) {
   return i < set.sources.size() ? set.sources[i] : "recording " + std::to_string(i + 1);
 }
 
+// Below this ratio of the windows' sEMG RMS (90th over 10th percentile) a
+// recording holds no muscle activity to speak of: rest alone measured 1.1,
+// sessions with grasps 5.2 to 14 (the Myo Armband Dataset) and 9 to 22
+// (simulated). Adapted on rest alone, the network centres on rest and
+// reads it as grasps.
+constexpr double kMinActivityRatio = 1.5;
+
 }  // namespace
 
 StatisticsAdaptation adapt_statistics(const ParentModel& parent, const RecordingSet& recordings,
@@ -29,6 +38,8 @@ StatisticsAdaptation adapt_statistics(const ParentModel& parent, const Recording
   if (!parent.metadata.networks.contains("adf"))
     throw InputError(parent.name + ": the model has no gesture network 'adf' to adapt");
   if (recordings.recordings.empty()) throw InputError("no recordings to adapt on");
+  if (!(o.max_rest_share > 0 && o.max_rest_share < 1))
+    throw ConfigError("the adaptation's max_rest_share is " + format_number(o.max_rest_share) + ": a share above 0 and below 1");
   if (o.batch < 2) throw ConfigError("the adaptation's batch is " + std::to_string(o.batch) + " windows: BatchNorm needs two or more");
   models::AdfConfig cfg;
   try {
@@ -76,6 +87,20 @@ StatisticsAdaptation adapt_statistics(const ParentModel& parent, const Recording
   }
   std::vector<WindowRef> windows = all_windows(sessions);
   const std::size_t batch = std::size_t(o.batch);
+  {
+    std::vector<double> rms;
+    rms.reserve(windows.size());
+    for (const WindowRef& w : windows) {
+      const auto block = w.session->aligned->emg.block(Eigen::Index(w.session->windows[w.window].first), 0, spec.length,
+                                                       cfg.emg_channels);
+      rms.push_back(std::sqrt(block.cast<double>().array().square().mean()));
+    }
+    if (!rms.empty()) out.activity_ratio = percentile(rms, 0.9) / std::max(percentile(rms, 0.1), 1e-30);
+    if (out.activity_ratio < kMinActivityRatio)
+      throw InputError(name_of(recordings, 0) + (recordings.recordings.size() > 1 ? ", ..." : "") +
+                       ": the sEMG barely varies (the 90th percentile of the windows' RMS is " + format_number(out.activity_ratio) +
+                       " times the 10th): no grasp to adapt on; record the user making the grasps, with rest between them");
+  }
   if (windows.size() < 2 * batch)
     throw InputError("the recordings hold " + std::to_string(windows.size()) + " complete windows without gaps (" +
                      name_of(recordings, 0) + (recordings.recordings.size() > 1 ? ", ..." : "") + "); adapting needs at least " +
@@ -90,7 +115,33 @@ StatisticsAdaptation adapt_statistics(const ParentModel& parent, const Recording
   // training batches mixed the training people's; full batches only.
   Rng rng(o.seed);
   shuffle(windows, rng);
+  // The statistics are those of the windows' mix: a recording mostly at
+  // rest would make rest the "normal" the network centres on, and a grasp
+  // would then read as an outlier. Adapted on every window first, the
+  // network tells rest from activity (the parent as it was may not: a user
+  // much stronger than its people reads as something else); windows it
+  // reads as rest beyond max_rest_share are left out (the last ones of the
+  // shuffled order), and the statistics are estimated again without them.
   recompute_adf_statistics(net, windows, windows.size() / batch, batch, samples);
+  const std::vector<int> read_as = predict_adf(net, windows, samples);
+  std::vector<WindowRef> rest, active;
+  for (std::size_t i = 0; i < windows.size(); ++i)
+    (is_rest_class(cfg.classes[std::size_t(read_as[i])]) ? rest : active).push_back(windows[i]);
+  out.rest_share = double(rest.size()) / double(windows.size());
+  const auto rest_kept = std::size_t(std::floor(o.max_rest_share / (1.0 - o.max_rest_share) * double(active.size())));
+  if (rest.size() > rest_kept) {
+    out.rest_left_out = long(rest.size() - rest_kept);
+    rest.resize(rest_kept);
+    windows = std::move(active);
+    windows.insert(windows.end(), rest.begin(), rest.end());
+    shuffle(windows, rng);
+    if (windows.size() < 2 * batch)
+      throw InputError(name_of(recordings, 0) + (recordings.recordings.size() > 1 ? ", ..." : "") + ": the model reads " +
+                       std::to_string(int(std::lround(100 * out.rest_share))) + " % of the windows as rest, leaving " +
+                       std::to_string(windows.size()) + " windows of grasps and rest; adapting needs at least " +
+                       std::to_string(2 * batch) + ": record the grasps");
+    recompute_adf_statistics(net, windows, windows.size() / batch, batch, samples);
+  }
   net.for_each_batchnorm([&](auto&) { ++out.batchnorms; });
   out.windows = long(windows.size() / batch * batch);
   out.seconds = double(used_samples) / spec.rate_hz;
@@ -105,6 +156,8 @@ StatisticsAdaptation adapt_statistics(const ParentModel& parent, const Recording
   meta.extra["statistics_adaptation"] = {{"parent", {{"file", parent.name}, {"sha256", parent.sha256}}},
                                          {"recordings", names},
                                          {"windows", out.windows},
+                                         {"rest_share", out.rest_share},
+                                         {"max_rest_share", o.max_rest_share},
                                          {"batch", o.batch},
                                          {"seed", o.seed},
                                          {"networks", nlohmann::json::array({"adf"})}};

@@ -48,10 +48,13 @@ class StatisticsAdaptationTest : public ::testing::Test {
   }
   std::filesystem::path parent_path() const { return dir.path() / "parent.safetensors"; }
   ParentModel parent() const { return ParentModel::read(parent_path()); }
+  // Every window: the fixture is half rest, more than max_rest_share lets
+  // through by default (that is tested on its own below).
   StatisticsAdaptationOptions options() const {
     StatisticsAdaptationOptions o;
     o.batch = kBatch;
     o.threads = 2;
+    o.max_rest_share = 0.99;
     return o;
   }
   io::SafetensorsFile adapted(const ParentModel& p, const RecordingSet& r) const {
@@ -209,6 +212,39 @@ TEST_F(StatisticsAdaptationTest, TheAdaptedFileLoadsInTheDecoderAndRecognisesThe
   EXPECT_GT(adapted_ca, own_kind - 0.05) << "adapted " << adapted_ca << ", the parent on a user like its own " << own_kind;
 }
 
+// Rest beyond max_rest_share (as the parent reads the windows) is left
+// out: rest kept = floor(share / (1 - share) x the active windows).
+TEST_F(StatisticsAdaptationTest, RestBeyondItsShareIsLeftOut) {
+  const ParentModel p = parent();
+  StatisticsAdaptationOptions o = options();
+  o.max_rest_share = 0.3;
+  o.batch = 8;
+  const StatisticsAdaptation a = adapt_statistics(p, user, o);
+  EXPECT_GT(a.rest_share, 0.4);  // rest, A, rest, B, ... 2 s each: half the windows are rest
+  const long rest = std::lround(a.rest_share * kWindows), active = kWindows - rest;
+  const long rest_kept = long(std::floor(0.3 / 0.7 * double(active)));
+  EXPECT_EQ(a.rest_left_out, rest - rest_kept);
+  EXPECT_EQ(a.windows, (active + rest_kept) / 8 * 8);
+  const nlohmann::json s = nlohmann::json::parse(a.file.bytes().size() ? io::SafetensorsFile::parse(a.file.bytes(), "a")
+                                                                              .metadata()
+                                                                              .at("midhmi")
+                                                                        : std::string("{}"))
+                               .at("statistics_adaptation");
+  EXPECT_DOUBLE_EQ(s.at("max_rest_share").get<double>(), 0.3);
+  EXPECT_NEAR(s.at("rest_share").get<double>(), a.rest_share, 1e-12);
+}
+
+// Adapted on rest alone, a network centres on rest and reads it as grasps:
+// a recording whose sEMG barely varies is refused.
+TEST_F(StatisticsAdaptationTest, ASessionAtRestThroughoutIsRefused) {
+  // Rest alone, every channel the same low noise: the windows' RMS barely varies.
+  RecordingSet resting = user;
+  resting.recordings = {active_channel_recording({{0, 16}}, kNames, kChannels, kRate, 4)};
+  resting.recordings[0].emg->data.col(0) *= 0.1f;  // the generator's rest drives channel 0 (amplitude 20, the others 2)
+  expect_refusal<InputError>([&] { adapt_statistics(parent(), resting, options()); },
+                             {"user.h5", "barely varies", "record the user making the grasps"});
+}
+
 TEST_F(StatisticsAdaptationTest, BadInputIsRefusedByName) {
   const ParentModel p = parent();
   RecordingSet wrong = user;
@@ -228,6 +264,9 @@ TEST_F(StatisticsAdaptationTest, BadInputIsRefusedByName) {
   StatisticsAdaptationOptions one = options();
   one.batch = 1;
   expect_refusal<ConfigError>([&] { adapt_statistics(p, user, one); }, {"batch", "two or more"});
+  StatisticsAdaptationOptions all_rest = options();
+  all_rest.max_rest_share = 1.0;
+  expect_refusal<ConfigError>([&] { adapt_statistics(p, user, all_rest); }, {"max_rest_share", "below 1"});
 }
 
 }  // namespace

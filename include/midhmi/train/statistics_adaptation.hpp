@@ -24,6 +24,9 @@ struct StatisticsAdaptationOptions {
   std::uint64_t seed = 1;  ///< the shuffle of the windows into batches
   int threads = 1;
   int batch = AdfTrainOptions{}.optimiser.batch;  ///< windows per training-mode forward, as ADF-Net was trained
+  /// At most this share of the windows the statistics see is rest (as the
+  /// parent reads them before adapting); more rest windows are left out.
+  double max_rest_share = 0.3;
 };
 
 /// The adapted model file and what it was adapted on.
@@ -32,6 +35,9 @@ struct StatisticsAdaptation {
   long windows = 0;            ///< windows the statistics were estimated on
   double seconds = 0;          ///< of sEMG in those windows' recordings, after the filters' settling
   int batchnorms = 0;          ///< BatchNorm layers re-estimated
+  double rest_share = 0;       ///< of the recordings' windows, read as rest by the parent
+  long rest_left_out = 0;      ///< rest windows left out by max_rest_share
+  double activity_ratio = 0;   ///< the 90th over the 10th percentile of the windows' sEMG RMS
 };
 
 /// Every window of every recording (labels are not read: unlabelled
