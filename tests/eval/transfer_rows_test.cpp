@@ -19,13 +19,16 @@ TEST(Transfer, StatisticsOfTheSubjectRecoverWhatTheParentAloneLoses) {
   train::TrainConfig c = small_adf_config(6, 2);
   c.baselines = false;
   c.adf.optimiser.lr = 1e-2;
+  // Every session here: rest a fifth of the time, below the adaptation's
+  // max_rest_share, so that row 5 sees every window in the parent's mix.
+  const std::vector<Segment> segments = {{0, 1}, {1, 4}, {0, 1}, {2, 4}, {0, 1}, {1, 4}, {0, 1}, {2, 4}};
   train::TrainData d;
-  d.train.recordings = {active_channel_recording(kSegments, kNames, 3, 100.0, 1, "training0")};
+  d.train.recordings = {active_channel_recording(segments, kNames, 3, 100.0, 1, "training0")};
   d.train.sources = {"parent.h5"};
   train::train_model(d, c).write(dir.path() / "parent.safetensors");
 
-  auto stronger = [](std::uint64_t seed, const std::string& session) {
-    io::Recording r = active_channel_recording(kSegments, kNames, 3, 100.0, seed, session);
+  auto stronger = [&](std::uint64_t seed, const std::string& session) {
+    io::Recording r = active_channel_recording(segments, kNames, 3, 100.0, seed, session);
     r.emg->data *= 4.0f;
     r.emg->data.col(0) *= 2.0f;
     return r;
