@@ -24,6 +24,9 @@ std::string name_of(const RecordingSet& set, std::size_t i) {
   return i < set.sources.size() ? set.sources[i] : "recording " + std::to_string(i + 1);
 }
 
+// The recordings in a message about all of them: the first, and "..." for more.
+std::string names_of(const RecordingSet& set) { return name_of(set, 0) + (set.recordings.size() > 1 ? ", ..." : ""); }
+
 // Below this ratio of the windows' sEMG RMS (90th over 10th percentile) a
 // recording holds no muscle activity to speak of: rest alone measured 1.1,
 // sessions with grasps 5.2 to 14 (the Myo Armband Dataset) and 9 to 22
@@ -87,6 +90,11 @@ StatisticsAdaptation adapt_statistics(const ParentModel& parent, const Recording
   }
   std::vector<WindowRef> windows = all_windows(sessions);
   const std::size_t batch = std::size_t(o.batch);
+  if (windows.size() < 2 * batch)
+    throw InputError("the recordings hold " + std::to_string(windows.size()) + " complete windows without gaps (" +
+                     names_of(recordings) + "); adapting needs at least " +
+                     std::to_string(2 * batch) + ", about " + std::to_string(int(std::ceil(2.0 * double(batch) * spec.step / spec.rate_hz))) +
+                     " s of sEMG");
   {
     std::vector<double> rms;
     rms.reserve(windows.size());
@@ -95,17 +103,12 @@ StatisticsAdaptation adapt_statistics(const ParentModel& parent, const Recording
                                                        cfg.emg_channels);
       rms.push_back(std::sqrt(block.cast<double>().array().square().mean()));
     }
-    if (!rms.empty()) out.activity_ratio = percentile(rms, 0.9) / std::max(percentile(rms, 0.1), 1e-30);
+    out.activity_ratio = percentile(rms, 0.9) / std::max(percentile(rms, 0.1), 1e-30);
     if (out.activity_ratio < kMinActivityRatio)
-      throw InputError(name_of(recordings, 0) + (recordings.recordings.size() > 1 ? ", ..." : "") +
-                       ": the sEMG barely varies (the 90th percentile of the windows' RMS is " + format_number(out.activity_ratio) +
+      throw InputError(names_of(recordings) +
+                       ": the sEMG barely varies (the 90th percentile of the windows' RMS is " + format_number(std::round(out.activity_ratio * 100) / 100) +
                        " times the 10th): no grasp to adapt on; record the user making the grasps, with rest between them");
   }
-  if (windows.size() < 2 * batch)
-    throw InputError("the recordings hold " + std::to_string(windows.size()) + " complete windows without gaps (" +
-                     name_of(recordings, 0) + (recordings.recordings.size() > 1 ? ", ..." : "") + "); adapting needs at least " +
-                     std::to_string(2 * batch) + ", about " + std::to_string(int(std::ceil(2.0 * double(batch) * spec.step / spec.rate_hz))) +
-                     " s of sEMG");
 
   AdfNetTrain<float> net(cfg, o.seed);
   read_tensors(parent.file, net.state_dict());
@@ -136,7 +139,7 @@ StatisticsAdaptation adapt_statistics(const ParentModel& parent, const Recording
     windows.insert(windows.end(), rest.begin(), rest.end());
     shuffle(windows, rng);
     if (windows.size() < 2 * batch)
-      throw InputError(name_of(recordings, 0) + (recordings.recordings.size() > 1 ? ", ..." : "") + ": the model reads " +
+      throw InputError(names_of(recordings) + ": the model reads " +
                        std::to_string(int(std::lround(100 * out.rest_share))) + " % of the windows as rest, leaving " +
                        std::to_string(windows.size()) + " windows of grasps and rest; adapting needs at least " +
                        std::to_string(2 * batch) + ": record the grasps");

@@ -43,13 +43,18 @@ struct StatisticsAdaptation {
 /// Every window of every recording (labels are not read: unlabelled
 /// recordings adapt as well as labelled ones), cut, filtered and aligned as
 /// the parent's Decoder does, the filters' settling at each start left
-/// out, windows touching a gap left out. The parent's metadata gains
-/// `statistics_adaptation` (the parent's file name and SHA-256, the
-/// recordings' file names, windows, seed). InputError naming the recording
-/// when it has no sEMG, another sEMG rate or channel count than the
-/// parent's, lacks the IMUs the parent's fusion needs, or when all of them
-/// together hold fewer than two batches' windows; naming the parent when it
-/// has no ADF-Net.
+/// out, windows touching a gap left out. The network adapted on all of
+/// them reads which are rest; rest beyond options.max_rest_share of the
+/// windows is left out and the statistics are estimated again. The
+/// parent's metadata gains `statistics_adaptation` (the parent's file name
+/// and SHA-256, the recordings' file names, windows, rest share, batch,
+/// seed). InputError naming the recording when it has no sEMG, another
+/// sEMG rate or channel count than the parent's, lacks the IMUs the
+/// parent's fusion needs; naming the recordings when together they hold
+/// fewer than two batches' windows (before or after the rest is left out)
+/// or their sEMG barely varies (rest alone: nothing to adapt on); naming
+/// the parent when it has no ADF-Net. ConfigError for a batch below 2 or
+/// a max_rest_share outside (0, 1).
 StatisticsAdaptation adapt_statistics(const ParentModel& parent, const RecordingSet& recordings,
                                       const StatisticsAdaptationOptions& options = {});
 
