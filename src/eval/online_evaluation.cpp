@@ -91,10 +91,11 @@ OnlineEvaluation evaluate_online(const std::filesystem::path& model, const Onlin
   e.description += "; " + std::to_string(o.simulation.plan.repetitions) + " x " + format_number(o.simulation.plan.grasp_s) + " s grasps";
   if (o.adapt_statistics) e.description += "; each adapted without labels on a second session";
   e.description += ")";
-  const io::SafetensorsFile shipped = io::SafetensorsFile::read(model);
-  (void)models::Model<float>::from_file(shipped);  // fails here, before any simulation, when the file cannot be read
+  // Read once: the parent of every adaptation, or the file decoded as it is.
   const std::optional<train::ParentModel> parent =
       o.adapt_statistics ? std::optional<train::ParentModel>(train::ParentModel::read(model)) : std::nullopt;
+  const io::SafetensorsFile shipped = parent ? parent->file : io::SafetensorsFile::read(model);
+  (void)models::Model<float>::from_file(shipped);  // fails here, before any simulation, when the file cannot be read
   const int total = int(o.seeds.size()) * o.people * int(o.variants.size());
   int done = 0;
   for (std::uint64_t seed : o.seeds) {

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/train/baselines.hpp"
@@ -48,14 +49,18 @@ void baselines(std::vector<BaselineResult>& out, const BaselineSubject& b, const
   for (const auto& name : s.classifiers) add_per_recording(out, b, name + suffix, data, r.at(name).at("per_recording"));
 }
 
-// Rows 3 and 5: a model's ADF-Net as it is (the parent's, or the parent's
-// with the subject's statistics), on the subject's test windows.
-void as_it_is(std::vector<BaselineResult>& out, const BaselineSubject& b, const train::TrainData& data,
-              const train::TrainConfig& c, const io::SafetensorsFile& file, const char* row) {
-  const train::ParentModel& parent = c.init->parent;
+// The subject's windows as the parent cuts them, for rows 3 and 5.
+train::Dataset parent_windows(const train::TrainData& data, const train::TrainConfig& c) {
   train::TrainConfig dc = c;
   dc.validation_tail = 0;
-  const train::Dataset d = train::build_training_dataset(data, dc, false);
+  return train::build_training_dataset(data, dc, false);
+}
+
+// Rows 3 and 5: a model's ADF-Net as it is (the parent's, or the parent's
+// with the subject's statistics), on the subject's test windows `d`.
+void as_it_is(std::vector<BaselineResult>& out, const BaselineSubject& b, const train::Dataset& d,
+              const train::TrainConfig& c, const io::SafetensorsFile& file, const char* row) {
+  const train::ParentModel& parent = c.init->parent;
   train::AdfNetTrain<float> net(models::AdfConfig::from_json(parent.metadata.networks.at("adf"), "adf"), 1);
   train::read_tensors(file, net.state_dict());
   const auto windows = train::all_windows(d.test);
@@ -123,14 +128,16 @@ std::vector<BaselineResult> run_transfer(const std::vector<BaselineSubject>& sub
       add_per_recording(out, b, kAdapted, full, m.metrics.at("gesture").at("per_recording"));
       tell(b.name + ": row 2 in " + std::to_string(int(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())) + " s");
     }
-    if (wants(s, 3)) as_it_is(out, b, full, arch, arch.init->parent.file, kPretrainedOnly);
+    const std::optional<train::Dataset> windows =
+        wants(s, 3) || wants(s, 5) ? std::optional<train::Dataset>(parent_windows(full, arch)) : std::nullopt;
+    if (wants(s, 3)) as_it_is(out, b, *windows, arch, arch.init->parent.file, kPretrainedOnly);
     if (wants(s, 5)) {
       train::StatisticsAdaptationOptions o;
       o.seed = arch.seed;
       o.threads = arch.threads;
       const auto adapted = io::SafetensorsFile::parse(train::adapt_statistics(arch.init->parent, full.train, o).file.bytes(),
                                                       b.name + " (statistics adapted)");
-      as_it_is(out, b, full, arch, adapted, kStatistics);
+      as_it_is(out, b, *windows, arch, adapted, kStatistics);
     }
     if (wants(s, 4)) {
       const auto t0 = std::chrono::steady_clock::now();

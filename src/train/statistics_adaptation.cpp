@@ -20,12 +20,8 @@
 namespace midhmi::train {
 namespace {
 
-std::string name_of(const RecordingSet& set, std::size_t i) {
-  return i < set.sources.size() ? set.sources[i] : "recording " + std::to_string(i + 1);
-}
-
 // The recordings in a message about all of them: the first, and "..." for more.
-std::string names_of(const RecordingSet& set) { return name_of(set, 0) + (set.recordings.size() > 1 ? ", ..." : ""); }
+std::string names_of(const RecordingSet& set) { return set.name_of(0) + (set.recordings.size() > 1 ? ", ..." : ""); }
 
 // Below this ratio of the windows' sEMG RMS (90th over 10th percentile) a
 // recording holds no muscle activity to speak of: rest alone measured 1.1,
@@ -70,7 +66,7 @@ StatisticsAdaptation adapt_statistics(const ParentModel& parent, const Recording
   long used_samples = 0;
   for (std::size_t i = 0; i < recordings.recordings.size(); ++i) {
     const io::Recording& r = recordings.recordings[i];
-    const std::string source = name_of(recordings, i);
+    const std::string source = recordings.name_of(i);
     if (!r.emg) throw InputError(source + ": no sEMG stream ('emg') to adapt on");
     if (std::abs(r.emg->rate_hz - spec.rate_hz) > 1e-6 * spec.rate_hz)
       throw InputError(source + ": sEMG at " + format_number(r.emg->rate_hz) + " Hz, the model " + parent.name + " reads " +
@@ -155,7 +151,7 @@ StatisticsAdaptation adapt_statistics(const ParentModel& parent, const Recording
     if (t.name.rfind("adf.", 0) != 0) out.file.add(t.name, t.dtype, t.shape, t.bytes);
   models::ModelMetadata meta = parent.metadata;
   nlohmann::json names = nlohmann::json::array();
-  for (std::size_t i = 0; i < recordings.recordings.size(); ++i) names.push_back(recording_key(name_of(recordings, i)));
+  for (std::size_t i = 0; i < recordings.recordings.size(); ++i) names.push_back(recording_key(recordings.name_of(i)));
   meta.extra["statistics_adaptation"] = {{"parent", {{"file", parent.name}, {"sha256", parent.sha256}}},
                                          {"recordings", names},
                                          {"windows", out.windows},

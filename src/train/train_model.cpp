@@ -30,10 +30,6 @@ std::vector<const io::Recording*> pointers(const RecordingSet& s) {
   return out;
 }
 
-std::string name_of(const RecordingSet& s, std::size_t i) {
-  return i < s.sources.size() ? s.sources[i] : s.recordings[i].subject + "/" + s.recordings[i].session;
-}
-
 StationaritySamples concat(const std::vector<StationaritySamples>& parts) {
   StationaritySamples out;
   Eigen::Index n = 0;
@@ -246,7 +242,7 @@ TrainConfig inherit_from_parent(TrainConfig c, const ParentModel& parent) {
 Dataset build_training_dataset(const TrainData& data, const TrainConfig& c, bool with_force) {
   if (data.train.recordings.empty()) throw InputError("no training recordings");
   const io::Recording& first = data.train.recordings.front();
-  if (!first.emg) throw InputError(name_of(data.train, 0) + ": no sEMG stream ('emg') to train on");
+  if (!first.emg) throw InputError(data.train.name_of(0) + ": no sEMG stream ('emg') to train on");
   DatasetOptions dopt;
   dopt.align.preprocessing = resolve_preprocessing(c, first.emg->rate_hz);
   dopt.align.wrist = c.wrist;
@@ -259,7 +255,7 @@ Dataset build_training_dataset(const TrainData& data, const TrainConfig& c, bool
   dopt.per_recording_range = c.per_recording_range;
   std::vector<std::string> sources;
   for (const RecordingSet* set : {&data.train, &data.validation, &data.test})
-    for (std::size_t i = 0; i < set->recordings.size(); ++i) sources.push_back(name_of(*set, i));
+    for (std::size_t i = 0; i < set->recordings.size(); ++i) sources.push_back(set->name_of(i));
   return build_dataset(pointers(data.train), pointers(data.validation), pointers(data.test), sources, dopt,
                        data.validation.recordings.empty() ? c.validation_tail : 0.0);
 }
@@ -312,11 +308,11 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
     if (notice) notice(s);
   };
   const io::Recording& first = data.train.recordings.front();
-  if (!first.emg) throw InputError(name_of(data.train, 0) + ": no sEMG stream ('emg') to train on");
+  if (!first.emg) throw InputError(data.train.name_of(0) + ": no sEMG stream ('emg') to train on");
   const double rate = first.emg->rate_hz;
   const signal::Preprocessing pre = resolve_preprocessing(c, rate);
   if (parent && std::abs(parent->metadata.window.rate_hz - rate) > 1e-6 * rate)
-    throw InputError(name_of(data.train, 0) + ": sEMG at " + std::to_string(rate) + " Hz, the parent model " + parent->name +
+    throw InputError(data.train.name_of(0) + ": sEMG at " + std::to_string(rate) + " Hz, the parent model " + parent->name +
                      " was trained at " + std::to_string(parent->metadata.window.rate_hz) + " Hz");
 
   // Force networks need a force stream in every recording.
@@ -324,7 +320,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
   for (const RecordingSet* set : {&data.train, &data.validation, &data.test})
     for (std::size_t i = 0; with_force && i < set->recordings.size(); ++i)
       if (!set->recordings[i].force) {
-        note("no force networks: " + name_of(*set, i) + " has no force stream");
+        note("no force networks: " + set->name_of(i) + " has no force stream");
         with_force = false;
       }
 
@@ -508,7 +504,7 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
     for (std::size_t i = 0; i < data.train.recordings.size(); ++i) {
       auto s = stationarity_samples(data.train.recordings[i], c.mlp);
       if (!s) {
-        missing = name_of(data.train, i);
+        missing = data.train.name_of(i);
         break;
       }
       if (data.validation.recordings.empty()) {

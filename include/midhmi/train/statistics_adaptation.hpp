@@ -25,7 +25,7 @@ struct StatisticsAdaptationOptions {
   int threads = 1;
   int batch = AdfTrainOptions{}.optimiser.batch;  ///< windows per training-mode forward, as ADF-Net was trained
   /// At most this share of the windows the statistics see is rest (as the
-  /// parent reads them before adapting); more rest windows are left out.
+  /// network adapted on every window reads them); more rest windows are left out.
   double max_rest_share = 0.3;
 };
 
@@ -35,7 +35,7 @@ struct StatisticsAdaptation {
   long windows = 0;            ///< windows the statistics were estimated on
   double seconds = 0;          ///< of sEMG in those windows' recordings, after the filters' settling
   int batchnorms = 0;          ///< BatchNorm layers re-estimated
-  double rest_share = 0;       ///< of the recordings' windows, read as rest by the parent
+  double rest_share = 0;       ///< of the recordings' windows, read as rest by the network adapted on all of them
   long rest_left_out = 0;      ///< rest windows left out by max_rest_share
   double activity_ratio = 0;   ///< the 90th over the 10th percentile of the windows' sEMG RMS
 };

@@ -99,6 +99,10 @@ std::optional<nlohmann::json> preprocessing_setting(const std::string& value, co
 struct RecordingSet {
   std::vector<io::Recording> recordings;
   std::vector<std::string> sources;
+  /// What messages call recording i: its source, or else its subject/session.
+  std::string name_of(std::size_t i) const {
+    return i < sources.size() ? sources[i] : recordings[i].subject + "/" + recordings[i].session;
+  }
 };
 
 struct TrainData {
