@@ -32,6 +32,9 @@ find_package(Threads REQUIRED)
 # libsodium ships no CMake package, Debian's has a pkg-config file.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium>=1.0.18)
+# The console's web server (src/online/console.cpp); Debian builds it as a
+# shared library, with a pkg-config file.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)
 
 set(MIDHMI_WARNINGS -Wall -Wextra -Wpedantic)
 if(MIDHMI_SANITIZE)
@@ -70,7 +73,8 @@ target_include_directories(midhmi_runtime PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(midhmi_runtime
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE HDF5::HDF5 PkgConfig::SODIUM)
+  PRIVATE HDF5::HDF5 PkgConfig::SODIUM PkgConfig::HTTPLIB)
+include(cmake/console_page.cmake)  # the console's page, compiled in
 # No implicit fused multiply-adds: GCC contracts a * b + c wherever the
 # optimiser sees fit, so that moving a function between files or changing
 # what gets inlined would change results in their last bits. With this,

@@ -7,3 +7,5 @@ foreach(src IN LISTS MIDHMI_BENCHES)
   target_link_libraries(bench_${name} PRIVATE midhmi::midhmi benchmark::benchmark_main)
   target_compile_options(bench_${name} PRIVATE ${MIDHMI_WARNINGS})
 endforeach()
+# The console's bench reads its event stream with cpp-httplib's client.
+target_link_libraries(bench_console_bench PRIVATE PkgConfig::HTTPLIB)

@@ -12,6 +12,7 @@
 //
 // A real controller would send robot_position / robot_orientation to the
 // arm and grip_force to the gripper, and stop moving whenever valid is false.
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -25,7 +26,7 @@
 #include "midhmi/core/link_key.hpp"
 #include "midhmi/drivers/auth_verifier.hpp"
 #include "midhmi/online/command_json.hpp"
-#include "midhmi/transport/byte_stream.hpp"
+#include "midhmi/online/command_reader.hpp"
 
 namespace auth = midhmi::drivers::auth;
 
@@ -61,40 +62,19 @@ int main(int argc, char** argv) {
   }
   const long count = positional.size() == 2 ? std::strtol(positional[1].c_str(), nullptr, 10) : 0;  // 0: until interrupted
   try {
-    // A TCP source reconnects by itself when serve restarts.
-    auto source = midhmi::transport::open_source(midhmi::transport::Endpoint::parse(positional[0]));
-    // The receiving side of the commands link: its anti-replay window lasts as long as this program.
-    std::unique_ptr<auth::Verifier> verifier;
-    if (key_file)
-      verifier = std::make_unique<auth::Verifier>(
-          midhmi::read_key_file(*key_file),
-          auth::VerifierOptions{.link = auth::links::commands, .content = auth::Content::json_lines,
-                                .replay_window = source->datagrams() ? 64u : 1u});
-    std::vector<std::uint8_t> buffer(1 << 14);
-    std::string pending;
+    // A TCP source reconnects by itself when serve restarts. With a key, the
+    // reader's anti-replay window lasts as long as this program.
+    std::optional<midhmi::LinkKey> key;
+    if (key_file) key = midhmi::read_key_file(*key_file);
+    midhmi::online::CommandReader reader(positional[0], key);
     long seen = 0;
-    bool was_connected = false;
     while (count == 0 || seen < count) {
-      const std::size_t n = source->read(buffer, std::chrono::milliseconds(500));
-      const std::span<const std::uint8_t> bytes(buffer.data(), n);
-      const auto take = [&](const auth::VerifiedFrame& f) { pending.append(reinterpret_cast<const char*>(f.payload.data()), f.payload.size()); };
-      if (!verifier) pending.append(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-      else if (source->datagrams()) verifier->feed_datagram(bytes, take);
-      else verifier->feed(bytes, take);
-      if (was_connected && !source->connected()) {  // a new connection starts at a frame boundary
-        if (verifier && !source->datagrams()) verifier->finish(take);
-        pending.clear();
-      }
-      was_connected = source->connected();
-      std::size_t end;
-      while ((end = pending.find('\n')) != std::string::npos && (count == 0 || seen < count)) {
-        const std::string line = pending.substr(0, end);
-        pending.erase(0, end + 1);
-        if (show(line)) ++seen;
-      }
+      reader.read(std::chrono::milliseconds(500), [&](std::string_view line) {
+        if ((count == 0 || seen < count) && show(std::string(line))) ++seen;
+      });
     }
-    if (verifier) {
-      const auth::VerifierCounters c = verifier->counters();
+    if (key_file) {
+      const auth::VerifierCounters c = reader.auth_counters();
       std::cerr << "commands verified " << c.accepted << ", rejected " << c.rejected() << " (bad tag " << c.bad_tag << ", replayed "
                 << c.replayed << ", other link " << c.wrong_link << ", unauthenticated " << c.unauthenticated << ")\n";
     }

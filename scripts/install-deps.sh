@@ -14,6 +14,7 @@ packages=(build-essential cmake pkg-config libeigen3-dev libceres-dev nlohmann-j
           libhdf5-dev libsodium-dev libgtest-dev libgmock-dev libbenchmark-dev
           cyclonedds-dev cyclonedds-tools  # ROS 2 topics: Cyclone DDS and its idlc
           python3-dev pybind11-dev python3-numpy python3-pytest
+          libcpp-httplib-dev               # the console's web server
           doxygen)                         # make docs, the api_docs test
 for arg in "$@"; do
   case "$arg" in

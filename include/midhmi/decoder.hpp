@@ -252,6 +252,11 @@ class Decoder {
   int window_step() const noexcept;
   /// window_step() in seconds at emg_rate_hz().
   double window_step_s() const noexcept;
+  /// The RMS of each sEMG channel over the newest window the networks read
+  /// (after the causal filters, in the stream's units), for monitoring the
+  /// electrodes' contact: `rms` holds emg_channels() values (fewer are
+  /// filled as far as they go). Zero before the first window.
+  void window_rms(std::span<float> rms) const noexcept;
 
  private:
   struct Impl;

@@ -21,4 +21,6 @@ int run_eval_transfer(int argc, char** argv);
 int run_eval_force(int argc, char** argv);
 int run_eval_online(int argc, char** argv);
 int run_keygen(int argc, char** argv);
+int run_console(int argc, char** argv);
+int run_record(int argc, char** argv);
 }  // namespace midhmi::cli

@@ -39,6 +39,8 @@ const std::vector<Command>& commands() {
       {"adapt", "adapt a trained model to a new user without labels (BatchNorm statistics)", midhmi::cli::run_adapt},
       {"replay", "stream a recording over TCP/UDP as the devices would", midhmi::cli::run_replay},
       {"serve", "the online interface: device streams in, teleop commands out", midhmi::cli::run_serve},
+      {"console", "the operator's live page of a running serve, from its commands", midhmi::cli::run_console},
+      {"record", "a guided recording of a new user: cues on the console or the terminal, labels from them", midhmi::cli::run_record},
       {"keygen", "write a new key file for authenticated device streams and commands", midhmi::cli::run_keygen},
       {"report", "write an HTML report (plots) for a decode of a recording", midhmi::cli::run_report},
   };

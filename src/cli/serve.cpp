@@ -11,6 +11,7 @@
 #include "args.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "console_options.hpp"
 #include "midhmi/core/error.hpp"
 #include "midhmi/decoder.hpp"
 #include "midhmi/drivers/lpbus_config.hpp"
@@ -56,6 +57,7 @@ int run_serve(int argc, char** argv) {
       .option("max-windows", "N", "stop after this many window commands (0: no limit)", "0")
       .option("idle-exit", "SECONDS", "stop when every stream has been silent this long (for UDP, which has no end; 0: never)", "0")
       .flag("quiet", "no status line every second");
+  add_console_options(args, "also serve the operator's console: a live page of the decoding, and GET /status");
   add_key_options(args, {"emg", "hand-imu", "forearm-imu", "commands"});
   args.epilog(
       "Stops when every input stream has ended (its TCP link closed, its file read), or at --duration,\n"
@@ -121,6 +123,13 @@ int run_serve(int argc, char** argv) {
       std::cerr << "midhmi serve: warning: the ROS 2 sink did not start, the JSON lines go on: " << e.what() << "\n";
     }
   }
+  std::unique_ptr<online::Console> console = open_console(
+      args, "serve",
+      {.mode = online::ConsoleMode::decode, .source = args.get("model"), .classes = d.class_names(),
+       .layout = {}, .emg_channels = d.emg_channels(), .window_step_s = d.window_step_s()},
+      link_key(args, "emg"));
+  std::optional<online::ConsoleSink> console_sink;
+  if (console) session.add_sink(console_sink.emplace(*console, d));
   std::vector<std::string> plain;  // input links without a key
   auto add = [&](online::StreamRole role, const std::string& url, const std::string& option) {
     online::ReaderConfig c = rc;
@@ -143,8 +152,10 @@ int run_serve(int argc, char** argv) {
   session.start();
   const online::RunEnd end = session.run(limits, [&](online::Session& s) {
     for (const auto& m : s.take_messages()) std::cerr << "midhmi serve: warning: " << m << "\n";
-    if (!quiet && s.now() >= next_status) {
-      std::cerr << "midhmi serve: " << online::status_line(s.status()) << "\n";
+    if ((!quiet || console) && s.now() >= next_status) {
+      const online::SessionStatus st = s.status();
+      if (console) console->publish_links(st);
+      if (!quiet) std::cerr << "midhmi serve: " << online::status_line(st) << "\n";
       next_status = std::floor(s.now()) + 1.0;
     }
   });

@@ -144,7 +144,7 @@ struct Decoder::Impl {
       if (net) net->prepare(length);
     }
     aligner.emplace(aligner_config(model, o, channels, need_wrist));
-    emg_window.resize(channels, length);
+    emg_window.setZero(channels, length);  // zero: window_rms() before the first window
     wrist_window.resize(4, length);
     logits.resize(Eigen::Index(classes.size()));
     average = decoder::ProbabilityAverage(int(classes.size()), o.probability_windows);
@@ -454,5 +454,10 @@ double Decoder::emg_rate_hz() const noexcept { return impl_->rate; }
 int Decoder::window_length() const noexcept { return impl_->length; }
 int Decoder::window_step() const noexcept { return impl_->step; }
 double Decoder::window_step_s() const noexcept { return impl_->step / impl_->rate; }
+void Decoder::window_rms(std::span<float> rms) const noexcept {
+  const auto& w = impl_->emg_window;
+  const std::size_t n = std::min(rms.size(), std::size_t(w.rows()));
+  for (std::size_t c = 0; c < n; ++c) rms[c] = std::sqrt(w.row(Eigen::Index(c)).squaredNorm() / float(w.cols()));
+}
 
 }  // namespace midhmi

@@ -296,6 +296,13 @@ RecordingWriter::RecordingWriter(const std::filesystem::path& path, const Record
   h5::write_attr(root, "/", "notes", info.notes, w.where);
 }
 
+void rewrite_recording_notes(const std::filesystem::path& path, const std::string& notes) {
+  const h5::Where where{path.string(), false};
+  h5::File file(h5::check(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), where, "cannot open the file to rewrite its notes"));
+  if (H5Aexists(file.get(), "notes") > 0) h5::check(H5Adelete(file.get(), "notes"), where, "cannot rewrite the notes");
+  h5::write_attr(file.get(), "/", "notes", notes, where);
+}
+
 RecordingWriter::~RecordingWriter() {
   if (!impl_) return;
   try {

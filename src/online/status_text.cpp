@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <nlohmann/json.hpp>
+
 #include "midhmi/core/number_format.hpp"
 #include "midhmi/online/link_auth.hpp"
 
@@ -56,6 +58,40 @@ std::string summary_line(const SessionStatus& s, const std::vector<std::pair<std
   for (const auto& [k, v] : extra) line += ' ' + k + '=' + v;
   line += " latency_p50_ms=" + milliseconds(s.latency_p50_s) + " latency_p99_ms=" + milliseconds(s.latency_p99_s);
   return line;
+}
+
+std::string status_json(const SessionStatus& s) {
+  const DecoderStats& d = s.decoder;
+  const auto refused = [&](StreamRole r) {
+    return r == StreamRole::emg ? d.rejected_emg : r == StreamRole::hand ? d.rejected_hand : d.rejected_forearm;
+  };
+  const auto ms = [](double v) { return std::isfinite(v) ? nlohmann::json(std::round(v * 1e5) / 100) : nlohmann::json(nullptr); };
+  nlohmann::ordered_json links = nlohmann::ordered_json::array();
+  for (const auto& st : s.streams) {
+    const ReaderCounters& c = st.counters;
+    links.push_back({{"name", role_name(st.role)},
+                     {"url", st.name},
+                     {"live", st.live},
+                     {"rate_hz", s.period_s > 0 ? std::round(10.0 * double(st.samples_in_period) / s.period_s) / 10 : 0.0},
+                     {"samples", c.samples},
+                     {"lost", c.lost},
+                     {"bad", c.frames_bad},
+                     {"rejected", c.auth.rejected()},
+                     {"concealed", c.concealed},
+                     {"reconnects", c.reconnects},
+                     {"late", c.late},
+                     {"duplicates", c.duplicates},
+                     {"overflow", c.overflow},
+                     {"refused_samples", refused(st.role)}});
+  }
+  nlohmann::ordered_json j = {{"links", std::move(links)},
+                              {"windows", s.windows},
+                              {"commands", s.commands},
+                              {"invalid_windows", d.invalid_windows},
+                              {"holds", d.holds},
+                              {"latency_p50_ms", ms(s.period_latency_p50_s)},
+                              {"latency_p99_ms", ms(s.period_latency_p99_s)}};
+  return j.dump();
 }
 
 }  // namespace midhmi::online

@@ -8,28 +8,12 @@
 
 #include "midhmi/eval/decode_metrics.hpp"
 #include "midhmi/report/page.hpp"
+#include "headless_browser.hpp"
 #include "midhmi_test.hpp"
 #include "report_fixture.hpp"
 
 namespace midhmi::report {
 namespace {
-
-// $MIDHMI_CHROMIUM, else chromium or chromium-browser on the PATH.
-std::string find_chromium() {
-  if (const char* env = std::getenv("MIDHMI_CHROMIUM"); env && *env) return env;
-  const char* path = std::getenv("PATH");
-  std::string dirs = path ? path : "/usr/bin:/bin";
-  for (const char* name : {"chromium", "chromium-browser"}) {
-    std::size_t from = 0;
-    while (from <= dirs.size()) {
-      const std::size_t to = std::min(dirs.find(':', from), dirs.size());
-      const auto candidate = std::filesystem::path(dirs.substr(from, to - from)) / name;
-      if (!candidate.parent_path().empty() && ::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-      from = to + 1;
-    }
-  }
-  return {};
-}
 
 // The DOM after the browser has loaded and laid out the page.
 std::string dump_dom(const std::string& chromium, const std::filesystem::path& page, const std::filesystem::path& dir) {
@@ -53,7 +37,7 @@ std::string page_for(const io::Recording& r, const DecodedSession& d) {
 class ReportBrowser : public ::testing::Test {
  protected:
   void SetUp() override {
-    chromium_ = find_chromium();
+    chromium_ = midhmi::test::find_chromium();
     if (chromium_.empty())
       GTEST_SKIP() << "no chromium or chromium-browser on the PATH (Debian: apt-get install chromium; or set "
                       "MIDHMI_CHROMIUM): the report was not checked in a browser";

@@ -48,6 +48,10 @@ Recording read_recording(const std::filesystem::path& path, std::vector<std::str
 /// midhmi::Error naming the file when it cannot be written.
 void write_recording(const std::filesystem::path& path, const Recording& recording);
 
+/// Replaces the root attribute `notes` of a closed recording file (what a
+/// guided recording learns only at its end: the pauses of its cues);
+/// midhmi::Error naming the file when it cannot be.
+void rewrite_recording_notes(const std::filesystem::path& path, const std::string& notes);
 /// The checks read_recording() makes on the data once loaded; `source`
 /// names it in messages. InputError on the first problem.
 void validate_recording(const Recording& recording, const std::filesystem::path& source);

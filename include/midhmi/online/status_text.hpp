@@ -21,6 +21,14 @@ std::string status_line(const SessionStatus& s);
 /// counters) go before the latencies.
 std::string summary_line(const SessionStatus& s, const std::vector<std::pair<std::string, std::string>>& extra = {});
 
+/// The same figures as one JSON object (the console's `links` event,
+/// docs/console.md): {"links":[{"name","url","live","rate_hz","samples",
+/// "lost","bad","rejected","concealed","reconnects","late","duplicates",
+/// "overflow","refused_samples"}...],"windows","commands",
+/// "invalid_windows","holds","latency_p50_ms","latency_p99_ms"}, the rate
+/// and the latencies over the period; a latency not known is null.
+std::string status_json(const SessionStatus& s);
+
 /// Seconds as milliseconds with two decimals, "-" when not finite.
 std::string milliseconds(double s);
 

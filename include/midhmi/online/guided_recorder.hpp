@@ -1,0 +1,82 @@
+#pragma once
+// A guided recording (docs/console.md, "Guided recording"): the devices'
+// live streams written to a recording file (docs/recording-format.md) as
+// they arrive, while a protocol's cues tell the user what to do, and the
+// cues' times become the file's labels. What `midhmi record` runs.
+//
+// The file is written by io::RecordingWriter in HDF5's SWMR mode, flushed
+// about once a second, so a crash or a pulled cable loses at most the last
+// second; stopping (Ctrl-C, RecordLimits::stop) closes it properly with
+// every label completed so far. A stream silent for longer than
+// GuidedRecorderOptions::pause_after_s pauses the cues (CueSchedule): the
+// gap is kept in the file's notes and nothing of it is labelled.
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "midhmi/io/recording_file.hpp"
+#include "midhmi/online/console.hpp"
+#include "midhmi/online/guided_protocol.hpp"
+#include "midhmi/online/stream_reader.hpp"
+
+namespace midhmi::online {
+
+/// How a guided recording reads its devices and what it writes.
+struct GuidedRecorderOptions {
+  int emg_channels = 64;          ///< sEMG channels of the armband stream
+  double emg_rate_hz = 2000;      ///< its nominal rate
+  std::string emg_layout = "4x16";  ///< the electrodes' grid, written to the file ("" unknown)
+  double imu_rate_hz = 400;       ///< the IMUs' nominal rate
+  ReaderConfig reader;            ///< channels and rate are set from the above, the key from GuidedStreams
+  double pause_after_s = 0.5;     ///< a stream silent this long pauses the cues
+  io::RecordingInfo info;         ///< subject, session; device and notes are filled in
+};
+
+/// The URLs of the streams (hand and forearm may be empty), and each link's key, if any.
+struct GuidedStreams {
+  std::string emg, hand, forearm;
+  std::optional<LinkKey> emg_key, hand_key, forearm_key;
+};
+
+/// What a guided recording did.
+struct GuidedResult {
+  bool completed = false;          ///< every cue was done (not stopped early)
+  long emg_samples = 0, hand_samples = 0, forearm_samples = 0;
+  long dropped = 0;                ///< rows not written: not later than the stream's previous one, or an IMU row without a quaternion
+  std::vector<CueLabel> labels;    ///< as written
+  std::vector<CueGap> gaps;        ///< the pauses
+  std::vector<std::string> messages;  ///< what the readers reported
+};
+
+/// Records a protocol from live streams into one file.
+class GuidedRecorder {
+ public:
+  /// Opens the streams (midhmi::Error naming a URL that cannot be opened)
+  /// and creates `out`.
+  GuidedRecorder(GuidedProtocol protocol, const GuidedStreams& streams, const std::filesystem::path& out,
+                 GuidedRecorderOptions options = {});
+  ~GuidedRecorder();
+  GuidedRecorder(const GuidedRecorder&) = delete;
+  GuidedRecorder& operator=(const GuidedRecorder&) = delete;
+
+  /// Shows the cues there too (and the sEMG energy and the links); it must outlive the recorder.
+  void attach_console(Console& console) { console_ = &console; }
+  /// Called whenever the cue shown changes, and with every message (the terminal's view).
+  void on_cue(std::function<void(const ConsoleCue&)> f) { on_cue_ = std::move(f); }
+  void on_message(std::function<void(const std::string&)> f) { on_message_ = std::move(f); }
+  /// Runs the protocol to its end or until `stop` is set, then closes the
+  /// file (every sample received, every label completed).
+  GuidedResult run(const std::atomic<bool>* stop = nullptr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  Console* console_ = nullptr;
+  std::function<void(const ConsoleCue&)> on_cue_;
+  std::function<void(const std::string&)> on_message_;
+};
+
+}  // namespace midhmi::online
