@@ -4,25 +4,18 @@
 // figures: the commands carry neither).
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <iostream>
 
 #include "args.hpp"
 #include "commands.hpp"
 #include "console_options.hpp"
+#include "stop_signal.hpp"
 #include "link_auth.hpp"
 #include "midhmi/online/command_json.hpp"
 #include "midhmi/online/command_reader.hpp"
 #include "midhmi/online/console.hpp"
 
 namespace midhmi::cli {
-namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop = true; }
-
-}  // namespace
-
 int run_console(int argc, char** argv) {
   Args args("console",
             "The operator's console of a running `midhmi serve`: reads its commands link (JSON lines, verified with the "
@@ -46,8 +39,7 @@ int run_console(int argc, char** argv) {
   setup.mode = online::ConsoleMode::commands;
   setup.source = args.get("commands");
   std::unique_ptr<online::Console> console = open_console(args, "console", std::move(setup), key);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_on_signals();
   long lines = 0, bad = 0;
   const auto start = std::chrono::steady_clock::now();
   const auto take = [&](std::string_view line) {
@@ -60,7 +52,7 @@ int run_console(int argc, char** argv) {
     console->publish_command(line);
     ++lines;
   };
-  while (!g_stop) {
+  while (!stop_requested()) {
     if (!reader.read(std::chrono::milliseconds(100), take)) break;
     if (duration > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= duration) break;
   }

@@ -5,13 +5,13 @@
 // train::train_model configured from the command line.
 #include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 
 #include "args.hpp"
 #include "commands.hpp"
 #include "console_options.hpp"
+#include "stop_signal.hpp"
 #include "link_auth.hpp"
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/number_format.hpp"
@@ -22,9 +22,6 @@
 
 namespace midhmi::cli {
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop = true; }
 
 // One line per cue for a person who follows the terminal.
 void print_cue(const online::ConsoleCue& c) {
@@ -76,6 +73,7 @@ int run_record(int argc, char** argv) {
       .option("imu-rate", "HZ", "the IMUs' nominal rate", "400")
       .option("lpbus-config", "HEX", "the IMUs' LP-BUS configuration register until they send one", "0x00041806")
       .option("pause-after", "SECONDS", "a stream silent this long pauses the cues (the cue in progress starts over)", "0.5")
+      .flag("refine-onsets", "once closed, move each hold's start and end to where its sEMG energy rises and falls (near the cue)")
       .option("subject", "NAME", "who is recorded (the file's subject)", "")
       .option("session", "NAME", "which session (the file's session)", "")
       .option("adapt", "PARENT.safetensors", "after the last cue, adapt this model on the recording (docs/training.md's recipe)")
@@ -120,6 +118,7 @@ int run_record(int argc, char** argv) {
   o.pause_after_s = args.get_double("pause-after");
   if (!(o.pause_after_s > 0)) throw UsageError("--pause-after must be positive");
   o.reader.lpbus_config = drivers::lpbus::Config::parse(args.get("lpbus-config"));
+  o.refine_onsets = args.has("refine-onsets");
   o.info.subject = args.get("subject");
   o.info.session = args.get("session");
   if (parent) {
@@ -149,12 +148,22 @@ int run_record(int argc, char** argv) {
   recorder.on_message([](const std::string& m) { std::cerr << "midhmi record: warning: " << m << "\n"; });
   std::cerr << "midhmi record: " << protocol.name << ": " << protocol.holds() << " holds, about "
             << format_number(std::round(protocol.duration_s())) << " s; writing " << args.get("out") << "\n";
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  const online::GuidedResult r = recorder.run(&g_stop);
+  stop_on_signals();
+  const online::GuidedResult r = recorder.run(&stop_requested());
   std::cerr << "midhmi record: " << (r.completed ? "complete" : "stopped early") << ": labels=" << r.labels.size()
             << " gaps=" << r.gaps.size() << " emg_samples=" << r.emg_samples << " hand_samples=" << r.hand_samples
             << " forearm_samples=" << r.forearm_samples << " dropped=" << r.dropped << " file=" << args.get("out") << "\n";
+  if (o.refine_onsets) {
+    long moved = 0;
+    double shift = 0;
+    for (const auto& c : r.onsets)
+      if (c.refined) {
+        ++moved;
+        shift += c.start_shift_s;
+      }
+    std::cerr << "midhmi record: onsets refined for " << moved << " of " << r.onsets.size() << " holds"
+              << (moved ? ", the starts moved by " + format_number(std::round(shift / double(moved) * 1000)) + " ms on average" : "") << "\n";
+  }
   for (const auto& g : r.gaps)
     std::cerr << "midhmi record: gap " << format_number(g.t_start) << "-" << format_number(g.t_end) << " s (" << g.cue << " started over)\n";
   if (!parent) return r.completed ? 0 : 130;

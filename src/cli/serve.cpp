@@ -4,7 +4,6 @@
 // window step: an online::Session configured from the command line.
 #include <algorithm>
 #include <atomic>
-#include <csignal>
 #include <iostream>
 #include <optional>
 
@@ -12,6 +11,7 @@
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "console_options.hpp"
+#include "stop_signal.hpp"
 #include "midhmi/core/error.hpp"
 #include "midhmi/decoder.hpp"
 #include "midhmi/drivers/lpbus_config.hpp"
@@ -24,13 +24,6 @@
 #include "midhmi/online/status_text.hpp"
 
 namespace midhmi::cli {
-namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop = true; }
-
-}  // namespace
-
 int run_serve(int argc, char** argv) {
   Args args("serve",
             "The online interface: reads the device streams (sEMG as the armband stream, the hand and forearm IMUs as "
@@ -76,7 +69,7 @@ int run_serve(int argc, char** argv) {
   limits.duration_s = args.get_double("duration");
   limits.idle_exit_s = args.get_double("idle-exit");
   limits.max_windows = args.get_int("max-windows");
-  limits.stop = &g_stop;
+  limits.stop = &stop_requested();
   const long reorder = args.get_int("reorder-window");
   if (!(limits.duration_s >= 0) || !(limits.idle_exit_s >= 0) || limits.max_windows < 0)
     throw UsageError("--duration, --idle-exit and --max-windows must not be negative");
@@ -145,8 +138,7 @@ int run_serve(int argc, char** argv) {
   if (const std::string w = online::unauthenticated_links_warning(plain, sink && !commands_key); !w.empty())
     std::cerr << "midhmi serve: " << w << "\n";  // once, at the start
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_on_signals();
   const bool quiet = args.has("quiet");
   double next_status = 1.0;
   session.start();

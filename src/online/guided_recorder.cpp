@@ -96,6 +96,26 @@ struct GuidedRecorder::Impl {
     io::rewrite_recording_notes(out_path, notes.dump());
   }
 
+  // The labels moved to the sEMG's onsets; the file written anew (whole,
+  // to a temporary name first), its notes saying so.
+  std::vector<signal::OnsetChange> refine() {
+    io::Recording r = io::read_recording(out_path);
+    if (!r.labels || !r.emg) return {};
+    signal::OnsetOptions opt = o.onsets;
+    opt.rest_label = 0;  // the protocol's classes start with the rest
+    auto changes = signal::refine_onsets(*r.emg, *r.labels, opt);
+    nlohmann::ordered_json notes = nlohmann::ordered_json::parse(r.notes);
+    nlohmann::ordered_json moved = nlohmann::ordered_json::array();
+    for (const auto& c : changes)
+      moved.push_back({{"interval", c.interval}, {"refined", c.refined}, {"start_shift_s", c.start_shift_s}, {"end_shift_s", c.end_shift_s},
+                       {"reason", c.reason}});
+    notes["guided_recording"]["labels"] = "cues, onsets refined from the sEMG energy";
+    notes["guided_recording"]["onsets"] = std::move(moved);
+    r.notes = notes.dump();
+    io::write_recording(out_path, r);
+    return changes;
+  }
+
   const char* stream_name(StreamRole r) const { return r == StreamRole::emg ? "emg" : r == StreamRole::hand ? "imu_hand" : "imu_forearm"; }
 
   // Moves what the readers have delivered into the blocks.
@@ -275,6 +295,7 @@ GuidedResult GuidedRecorder::run(const std::atomic<bool>* stop) {
   show(m.inbox.now(), "");
   m.writer.close();
   m.rewrite_notes();
+  if (m.o.refine_onsets) result.onsets = m.refine();
   for (std::size_t k = 0; k < m.inputs.size(); ++k) {
     const StreamRole r = m.inputs[k]->role();
     (r == StreamRole::emg ? result.emg_samples : r == StreamRole::hand ? result.hand_samples : result.forearm_samples) = m.written[k];

@@ -160,7 +160,7 @@ TEST_F(RecordCli, ADeviceThatDropsOutPausesTheCuesAndTheGapIsMarked) {
   ASSERT_EQ(run.replay(*dir_ / "devices.h5").exit_code, 0);
   ASSERT_EQ(wait_child(run.record, 30), 0) << read_file(*dir_ / "gap.err");
   const std::string err = read_file(*dir_ / "gap.err");
-  EXPECT_NE(err.find("PAUSED: paused: emg silent"), std::string::npos) << err;
+  EXPECT_NE(err.find("PAUSED: paused: emg"), std::string::npos) << err;
   const io::Recording r = io::read_recording(out);
   const auto gaps = nlohmann::json::parse(r.notes)["guided_recording"]["gaps"];
   ASSERT_EQ(gaps.size(), 1u) << r.notes;

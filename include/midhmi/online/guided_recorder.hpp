@@ -21,6 +21,7 @@
 #include "midhmi/online/console.hpp"
 #include "midhmi/online/guided_protocol.hpp"
 #include "midhmi/online/stream_reader.hpp"
+#include "midhmi/signal/onset_refinement.hpp"
 
 namespace midhmi::online {
 
@@ -32,6 +33,10 @@ struct GuidedRecorderOptions {
   double imu_rate_hz = 400;       ///< the IMUs' nominal rate
   ReaderConfig reader;            ///< channels and rate are set from the above, the key from GuidedStreams
   double pause_after_s = 0.5;     ///< a stream silent this long pauses the cues
+  /// Once closed, move the holds' boundaries to the sEMG's onsets and
+  /// offsets (signal::refine_onsets; the file is then rewritten whole).
+  bool refine_onsets = false;
+  signal::OnsetOptions onsets;    ///< how, with refine_onsets
   io::RecordingInfo info;         ///< subject, session; device and notes are filled in
 };
 
@@ -46,7 +51,8 @@ struct GuidedResult {
   bool completed = false;          ///< every cue was done (not stopped early)
   long emg_samples = 0, hand_samples = 0, forearm_samples = 0;
   long dropped = 0;                ///< rows not written: not later than the stream's previous one, or an IMU row without a quaternion
-  std::vector<CueLabel> labels;    ///< as written
+  std::vector<CueLabel> labels;    ///< the cues' (before any refinement)
+  std::vector<signal::OnsetChange> onsets;  ///< with refine_onsets: what moved
   std::vector<CueGap> gaps;        ///< the pauses
   std::vector<std::string> messages;  ///< what the readers reported
 };
