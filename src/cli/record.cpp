@@ -126,6 +126,7 @@ int run_record(int argc, char** argv) {
     for (const auto& name : protocol.classes())
       if (std::find(classes.begin(), classes.end(), name) == classes.end())
         throw UsageError("--adapt " + parent->name + ": the protocol's class '" + name + "' is not one of the model's " + classes.dump());
+    o.label_names = classes.get<std::vector<std::string>>();  // so that the file trains the parent
   }
 
   online::GuidedStreams streams{args.get("emg"), args.get_optional("hand-imu").value_or(""), args.get_optional("forearm-imu").value_or(""),

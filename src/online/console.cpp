@@ -126,7 +126,7 @@ struct Console::Impl {
   std::string hello;  // the hello event's JSON, fixed
 
   mutable std::mutex mutex;  // guards what follows, up to the counters
-  std::condition_variable news;
+  std::condition_variable news, closed;
   LineRing lines;
   long dropped_lines = 0;
   std::vector<float> energy;
@@ -211,17 +211,19 @@ struct Console::Impl {
     }
     std::string out = "event: hello\ndata: " + hello + "\n\n";
     long events = 1;
+    bool last = false;
     for (;;) {
       if (!out.empty()) {
         if (!sink.write(out.data(), out.size())) return;
         std::lock_guard lock(mutex);
         counts.events += events;
       }
+      if (last) return;
       out.clear();
       events = 0;
       std::unique_lock lock(mutex);
       news.wait_for(lock, period, [&] { return stopping; });
-      if (stopping) return;
+      last = stopping;  // what is new goes out once more: the session's last commands too
       if (lines.next > seq) {
         long missed = 0;
         if (seq < lines.oldest()) {
@@ -252,7 +254,7 @@ struct Console::Impl {
         out += "event: cue\ndata: " + cue + "\n\n";
         ++events;
       }
-      if (out.empty()) out = ": keep-alive\n\n";  // a comment, so that a closed browser is noticed
+      if (out.empty() && !last) out = ": keep-alive\n\n";  // a comment, so that a closed browser is noticed
     }
   }
 };
@@ -287,6 +289,12 @@ Console::Console(ConsoleSetup setup, ConsoleOptions options) {
   m.server.set_read_timeout(5, 0);
   m.server.set_write_timeout(5, 0);
   m.server.set_payload_max_length(4096);  // it takes no bodies
+  // SO_REUSEADDR alone: httplib's default adds SO_REUSEPORT, with which a
+  // second console on the same port would bind too and share the browsers.
+  m.server.set_socket_options([](int s) {  // socket_t is int on POSIX
+    int yes = 1;
+    ::setsockopt(s, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   m.server.set_pre_routing_handler([&m](const httplib::Request& req, httplib::Response& res) {
     std::lock_guard lock(m.mutex);
     ++m.counts.requests;
@@ -334,20 +342,26 @@ Console::Console(ConsoleSetup setup, ConsoleOptions options) {
         [&m](bool) {
           std::lock_guard lock(m.mutex);
           --m.counts.streams_open;
+          m.closed.notify_all();
         });
   });
 
   m.port = port == 0 ? m.server.bind_to_any_port(host) : (m.server.bind_to_port(host, port) ? port : -1);
   if (m.port <= 0) throw Error("console: cannot listen on " + m.options.bind + " (in use, or not an address of this machine)");
   m.thread = std::thread([&m] { m.server.listen_after_bind(); });
+  // stop() only stops a server that runs: wait until it does, so that a
+  // console destroyed at once still ends its thread.
+  for (int i = 0; i < 5000 && !m.server.is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 Console::~Console() {
   {
-    std::lock_guard lock(impl_->mutex);
+    std::unique_lock lock(impl_->mutex);
     impl_->stopping = true;
+    impl_->news.notify_all();
+    // The streams send what is left, briefly: a stalled browser does not hold the end up.
+    impl_->closed.wait_for(lock, std::chrono::seconds(1), [&] { return impl_->counts.streams_open == 0; });
   }
-  impl_->news.notify_all();
   impl_->server.stop();
   if (impl_->thread.joinable()) impl_->thread.join();
 }

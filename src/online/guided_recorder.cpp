@@ -1,5 +1,6 @@
 #include "midhmi/online/guided_recorder.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <nlohmann/json.hpp>
@@ -38,6 +39,7 @@ struct GuidedRecorder::Impl {
   std::vector<double> last_t;      // per input: the newest session time written
   std::vector<double> last_seen;   // per input: host time a sample last arrived (-1: never)
   std::vector<long> written, in_period;
+  std::vector<int> label_index;    // protocol class -> index into the file's label names
   std::filesystem::path out_path;
   std::string notes_text;
   io::RecordingWriter writer;
@@ -69,7 +71,15 @@ struct GuidedRecorder::Impl {
     writer.declare_emg(o.emg_channels, o.emg_rate_hz, o.emg_layout);
     if (!s.hand.empty()) writer.declare_imu("imu_hand", o.imu_rate_hz, GravityMode::included, true, true, true);
     if (!s.forearm.empty()) writer.declare_imu("imu_forearm", o.imu_rate_hz, GravityMode::included, true, true, true);
-    writer.declare_labels(schedule.protocol().classes());
+    const std::vector<std::string> classes = schedule.protocol().classes();
+    if (o.label_names.empty()) o.label_names = classes;
+    for (const auto& c : classes) {
+      const auto it = std::find(o.label_names.begin(), o.label_names.end(), c);
+      if (it == o.label_names.end())
+        throw ConfigError("protocol '" + schedule.protocol().name + "': its class '" + c + "' is not among the label names");
+      label_index.push_back(int(it - o.label_names.begin()));
+    }
+    writer.declare_labels(o.label_names);
     const std::size_t window = std::size_t(std::max(1.0, std::round(0.1 * o.emg_rate_hz)));  // 100 ms
     energy_ring.assign(window * std::size_t(o.emg_channels), 0.0f);
     rms.assign(std::size_t(o.emg_channels), 0.0f);
@@ -102,7 +112,7 @@ struct GuidedRecorder::Impl {
     io::Recording r = io::read_recording(out_path);
     if (!r.labels || !r.emg) return {};
     signal::OnsetOptions opt = o.onsets;
-    opt.rest_label = 0;  // the protocol's classes start with the rest
+    opt.rest_label = label_index[0];  // the protocol's classes start with the rest
     auto changes = signal::refine_onsets(*r.emg, *r.labels, opt);
     nlohmann::ordered_json notes = nlohmann::ordered_json::parse(r.notes);
     nlohmann::ordered_json moved = nlohmann::ordered_json::array();
@@ -183,7 +193,7 @@ struct GuidedRecorder::Impl {
     for (const auto& l : labels) {
       a.push_back(l.t_start);
       z.push_back(l.t_end);
-      g.push_back(l.label);
+      g.push_back(label_index[std::size_t(l.label)]);
     }
     writer.append_labels(a, z, g);
   }

@@ -76,10 +76,10 @@ TEST_F(ConsoleBrowser, ServeShowsTheDecodingLiveAtTheWindowRate) {
   ASSERT_TRUE(b.wait_for("document.body.dataset.connected === '1'", 10s)) << read_file(*dir_ / "serve.err");
   std::thread devices([&] { replay(p); });
   ASSERT_TRUE(b.wait_for("Number(document.body.dataset.updates) > 10", 10s));
-  // The small model decides every 37.5 ms: 26.7 commands a second, each one an update.
+  // The small model decides every 8 samples at 2 kHz: 250 commands a
+  // second, each one an update (the default's 26.7 a second is far below).
   const double rate = update_rate(b, 2000ms);
   EXPECT_GE(rate, 20.0);
-  EXPECT_LE(rate, 30.0);
   EXPECT_TRUE(b.wait_for("document.querySelectorAll('#links-body tr').length === 3", 3s)) << "a row per link";
   const std::string gesture = b.evaluate("document.getElementById('gesture').textContent").get<std::string>();
   EXPECT_TRUE(std::find(std::begin(kSmallModelClasses), std::end(kSmallModelClasses), gesture) != std::end(kSmallModelClasses)) << gesture;
@@ -89,6 +89,12 @@ TEST_F(ConsoleBrowser, ServeShowsTheDecodingLiveAtTheWindowRate) {
       << "no cues while decoding";
   devices.join();
   EXPECT_EQ(wait_child(serve, 30), 0) << read_file(*dir_ / "serve.err");
+  // Every command reached the page, none missed.
+  const std::string commands = read_file(*dir_ / "c.jsonl");
+  const long sent = long(std::count(commands.begin(), commands.end(), '\n'));
+  EXPECT_GT(sent, 1000);
+  EXPECT_EQ(updates(b), sent);
+  EXPECT_EQ(b.evaluate("document.getElementById('missed').hidden"), true);
 }
 
 TEST_F(ConsoleBrowser, TheCuesOfAProtocolAppearInOrder) {

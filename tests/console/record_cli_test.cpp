@@ -118,7 +118,10 @@ TEST_F(RecordCli, AdaptsAParentOnWhatItRecorded) {
   EXPECT_EQ(decode.exit_code, 0) << decode.err;
   const auto m = io::SafetensorsFile::read(model);
   const auto meta = nlohmann::json::parse(m.metadata().at("midhmi"));
-  EXPECT_EQ(meta["extra"]["training"]["parent"]["name"], "model_small.safetensors") << meta["extra"]["training"].dump();
+  ASSERT_TRUE(meta.contains("training")) << meta.dump();
+  EXPECT_EQ(meta["training"]["parent"]["file"], "model_small.safetensors") << meta["training"].dump();
+  EXPECT_DOUBLE_EQ(meta["training"]["augment"]["gain_sd"].get<double>(), 0.2) << "docs/training.md's recipe";
+  EXPECT_DOUBLE_EQ(meta["training"]["augment"]["electrode_shift"].get<double>(), 0.3);
 }
 
 TEST_F(RecordCli, CtrlCLeavesAValidFileWithTheCompletedCues) {
@@ -154,7 +157,7 @@ TEST_F(RecordCli, ADeviceThatDropsOutPausesTheCuesAndTheGapIsMarked) {
   ChildGuard guard{run.record};
   ASSERT_EQ(run.replay(*dir_ / "first.h5").exit_code, 0);
   // The devices come back (a new connection on the same ports) after a second.
-  for (int i = 0; i < 100 && read_file(*dir_ / "gap.err").find("PAUSED") == std::string::npos; ++i)
+  for (int i = 0; i < 100 && read_file(*dir_ / "gap.err").find("PAUSED: paused") == std::string::npos; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_EQ(run.replay(*dir_ / "devices.h5").exit_code, 0);

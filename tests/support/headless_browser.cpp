@@ -30,6 +30,7 @@ std::string find_chromium() {
 }
 
 HeadlessBrowser::HeadlessBrowser(const std::string& chromium, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
   int commands[2], replies[2];
   if (::pipe(commands) != 0 || ::pipe(replies) != 0) throw std::runtime_error("pipe failed");
   const std::string profile = "--user-data-dir=" + (dir / "profile").string();
@@ -112,7 +113,11 @@ nlohmann::json HeadlessBrowser::evaluate(const std::string& expression) {
 bool HeadlessBrowser::wait_for(const std::string& expression, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
-    if (evaluate("Boolean(" + expression + ")") == true) return true;
+    try {
+      if (evaluate("Boolean(" + expression + ")") == true) return true;
+    } catch (const std::runtime_error&) {
+      // The page is still loading (no body yet): not true yet.
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   return false;

@@ -28,7 +28,8 @@ class HeadlessBrowser {
   void open(const std::string& url);
   /// The value of a JavaScript expression in the open tab (by value).
   nlohmann::json evaluate(const std::string& expression);
-  /// Evaluates `expression` every 50 ms until it is true or `timeout` passes; whether it became true.
+  /// Evaluates `expression` every 50 ms until it is true or `timeout` passes
+  /// (an expression that throws, on a page still loading, is not true yet); whether it became true.
   bool wait_for(const std::string& expression, std::chrono::milliseconds timeout);
 
  private:

@@ -38,6 +38,10 @@ struct GuidedRecorderOptions {
   bool refine_onsets = false;
   signal::OnsetOptions onsets;    ///< how, with refine_onsets
   io::RecordingInfo info;         ///< subject, session; device and notes are filled in
+  /// The class names the file's labels index (a model's, to train it on
+  /// the file); every class of the protocol must be among them (ConfigError
+  /// naming the one that is not). Empty: the protocol's classes.
+  std::vector<std::string> label_names;
 };
 
 /// The URLs of the streams (hand and forearm may be empty), and each link's key, if any.
