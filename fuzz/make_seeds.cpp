@@ -211,6 +211,16 @@ Bytes text(const std::string& s, std::uint8_t flags) {
   return b;
 }
 
+// The shipped protocols' shape, and one with every field.
+void protocol_seeds() {
+  const auto plain = [](const std::string& s) { return std::vector<std::uint8_t>(s.begin(), s.end()); };
+  seed("protocol", "grasps", plain(R"({"name":"paper-grasps","rest":"Re","gestures":["CG","SG","LG","HG","PP","TP","LP"],)"
+                                   R"("repetitions":1,"hold_s":4,"rest_s":3,"lead_in_s":5})"));
+  seed("protocol", "minimal", plain(R"({"name":"m","gestures":["Hand Close"]})"));
+  seed("protocol", "every_field", plain(R"({"name":"x","description":"d","rest":"Neutral","gestures":["A","B"],"repetitions":3,)"
+                                        R"("hold_s":0.5,"rest_s":0.25,"lead_in_s":0})"));
+}
+
 void csv_seeds() {
   seed("csv", "plain", text("emg_0,emg_1\n1,2\n3,4\n5,6.5\n", 0x01));
   seed("csv", "time_label_force",
@@ -282,6 +292,7 @@ int main(int argc, char** argv) {
   auth_seeds();
   safetensors_seeds();
   csv_seeds();
+  protocol_seeds();
   const fs::path tmp = fs::temp_directory_path() / ("midhmi-fuzz-seeds-" + std::to_string(::getpid()));
   fs::create_directories(tmp);
   recording_seeds(tmp);

@@ -26,7 +26,9 @@ class CommandReader {
   /// verify are handed over; the rest are counted (auth_counters()).
   CommandReader(const std::string& url, std::optional<LinkKey> key = std::nullopt);
   ~CommandReader();
+  /// Moves the open source; the moved-from reader may only be destroyed or assigned.
   CommandReader(CommandReader&&) noexcept;
+  /// Moves the open source; the moved-from reader may only be destroyed or assigned.
   CommandReader& operator=(CommandReader&&) noexcept;
 
   /// Waits up to `timeout` for bytes and calls `line` with each complete

@@ -66,7 +66,7 @@ struct ConsoleOptions {
 
 /// What the page is told when it connects.
 struct ConsoleSetup {
-  ConsoleMode mode = ConsoleMode::decode;
+  ConsoleMode mode = ConsoleMode::decode;  ///< what the session does
   std::string source;               ///< the model file, or the command stream's URL
   std::vector<std::string> classes; ///< the gesture classes, in the networks' order
   /// The electrodes' grid ("4x16", "1x8"); empty: 4x16 for 64 channels,
@@ -81,7 +81,7 @@ struct ConsoleCue {
   /// Before the first gesture, making one, resting between two, waiting for
   /// a stream that dropped out, or the protocol finished.
   enum class State { lead_in, hold, rest, paused, done };
-  State state = State::lead_in;
+  State state = State::lead_in;  ///< which of these now
   std::string gesture;     ///< the gesture to make now (hold), or the protocol's rest class
   std::string next;        ///< the gesture of the next hold ("" after the last)
   std::string message;     ///< why the cues pause, or what comes next

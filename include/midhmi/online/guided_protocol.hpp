@@ -65,13 +65,19 @@ std::vector<Cue> cue_sequence(const GuidedProtocol& protocol);
 
 /// A label interval [t_start, t_end) on the session clock.
 struct CueLabel {
+  /// Start and end, s.
+  ///@{
   double t_start = 0, t_end = 0;
+  ///@}
   int label = 0;  ///< index into GuidedProtocol::classes()
 };
 
 /// A time when a stream had dropped out and the cues waited.
 struct CueGap {
-  double t_start = 0, t_end = 0;  ///< the data stopped at t_start (the cue in progress abandoned); back at t_end
+  /// The data stopped at t_start (the cue in progress abandoned), and were back at t_end, s.
+  ///@{
+  double t_start = 0, t_end = 0;
+  ///@}
   std::string cue;                ///< the cue that was abandoned (a class name)
 };
 
@@ -100,6 +106,7 @@ class CueSchedule {
   const std::vector<CueGap>& gaps() const noexcept { return gaps_; }
   /// Every label interval given so far.
   const std::vector<CueLabel>& labels() const noexcept { return all_labels_; }
+  /// As constructed.
   const GuidedProtocol& protocol() const noexcept { return protocol_; }
 
  private:

@@ -46,14 +46,23 @@ struct GuidedRecorderOptions {
 
 /// The URLs of the streams (hand and forearm may be empty), and each link's key, if any.
 struct GuidedStreams {
+  /// The sEMG's, the hand IMU's and the forearm IMU's URLs.
+  ///@{
   std::string emg, hand, forearm;
+  ///@}
+  /// Their keys (none: plain links).
+  ///@{
   std::optional<LinkKey> emg_key, hand_key, forearm_key;
+  ///@}
 };
 
 /// What a guided recording did.
 struct GuidedResult {
   bool completed = false;          ///< every cue was done (not stopped early)
+  /// Samples written, per stream.
+  ///@{
   long emg_samples = 0, hand_samples = 0, forearm_samples = 0;
+  ///@}
   long dropped = 0;                ///< rows not written: not later than the stream's previous one, or an IMU row without a quaternion
   std::vector<CueLabel> labels;    ///< the cues' (before any refinement)
   std::vector<signal::OnsetChange> onsets;  ///< with refine_onsets: what moved
@@ -74,8 +83,9 @@ class GuidedRecorder {
 
   /// Shows the cues there too (and the sEMG energy and the links); it must outlive the recorder.
   void attach_console(Console& console) { console_ = &console; }
-  /// Called whenever the cue shown changes, and with every message (the terminal's view).
+  /// Called whenever the cue shown changes, and at least four times a second (the terminal's view).
   void on_cue(std::function<void(const ConsoleCue&)> f) { on_cue_ = std::move(f); }
+  /// Called with each problem a reader reports (one line each).
   void on_message(std::function<void(const std::string&)> f) { on_message_ = std::move(f); }
   /// Runs the protocol to its end or until `stop` is set, then closes the
   /// file (every sample received, every label completed).

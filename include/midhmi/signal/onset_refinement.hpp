@@ -25,9 +25,12 @@ struct OnsetOptions {
 /// What refine_onsets() did to each hold.
 struct OnsetChange {
   std::size_t interval = 0;        ///< the hold's index in the labels
-  double start_shift_s = 0, end_shift_s = 0;  ///< + later than the cue
+  /// How far its start and its end moved, s (positive: later than the cue).
+  ///@{
+  double start_shift_s = 0, end_shift_s = 0;
+  ///@}
   bool refined = false;            ///< false: kept its cue times (why in `reason`)
-  const char* reason = "";
+  const char* reason = "";         ///< why it was not refined
 };
 
 /// Moves the holds' boundaries of `labels` (contiguous intervals, as a
