@@ -96,6 +96,40 @@ void BM_DecodeStepWithConsole(benchmark::State& state, Mode mode) {
   state.counters["stream_kB"] = double(bytes.load()) / 1000.0;
 }
 
+// The console's own share of a window step, alone: ConsoleSink::send of one
+// real output (format the line, publish it, the window's RMS, publish it),
+// beside the formatting serve does for the commands link anyway.
+struct OneOutput {
+  Decoder d = Decoder::from_file(models::default_model_for(64));
+  DecoderOutput out;
+  OneOutput() {
+    online::play_recording(d, session(), [&](const DecoderOutput& o) { if (o.gesture_valid) out = o; }, "simulated session");
+  }
+};
+
+void BM_ConsoleSinkSend(benchmark::State& state) {
+  static OneOutput one;
+  online::ConsoleSetup s;
+  s.classes = one.d.class_names();
+  s.emg_channels = one.d.emg_channels();
+  online::ConsoleOptions o;
+  o.bind = "127.0.0.1:0";
+  online::Console console(s, o);
+  online::ConsoleSink sink(console, one.d);
+  for (auto _ : state) sink.send(one.out, one.d.class_names(), {});
+}
+
+void BM_CommandLineFormat(benchmark::State& state) {
+  static OneOutput one;
+  std::string line;
+  for (auto _ : state) {
+    online::format_command(line, one.out, one.d.class_names(), {});
+    benchmark::DoNotOptimize(line.data());
+  }
+}
+
+BENCHMARK(BM_ConsoleSinkSend)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CommandLineFormat)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_DecodeStepWithConsole, no_console, Mode::none)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK_CAPTURE(BM_DecodeStepWithConsole, console, Mode::console)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK_CAPTURE(BM_DecodeStepWithConsole, console_streaming, Mode::console_streaming)->Unit(benchmark::kMillisecond)->MinTime(3.0);

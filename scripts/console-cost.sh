@@ -28,7 +28,7 @@ run() {  # NAME SERVE_OPTIONS...
     curl -sN "http://127.0.0.1:8080/events" > "$work/$name.events" &
     reader=$!
   fi
-  "$midhmi" replay --recording "$recording" --to tcp://127.0.0.1:7400 --speed 1 > /dev/null
+  "$midhmi" replay --recording "$recording" --to tcp://127.0.0.1:7400 --speed 1 > /dev/null 2> "$work/$name.replay.err"
   wait "$serve"
   [ -n "$reader" ] && { kill "$reader" 2> /dev/null || true; wait "$reader" 2> /dev/null || true; }
   read -r user sys wall < "$work/$name.time"

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <unistd.h>
 
 #include "args.hpp"
 #include "commands.hpp"
@@ -140,8 +141,18 @@ int run_record(int argc, char** argv) {
   if (console) recorder.attach_console(*console);
   online::ConsoleCue::State shown = online::ConsoleCue::State::done;
   int shown_index = -1;
+  // A terminal gets a countdown on the cue's own line; a file or a pipe a line per cue.
+  const bool tty = ::isatty(2) == 1;
   recorder.on_cue([&](const online::ConsoleCue& c) {
-    if (c.state == shown && c.index == shown_index) return;  // the terminal prints each cue once
+    const bool same = c.state == shown && c.index == shown_index;
+    if (same && !tty) return;
+    if (same) {
+      if (c.state == online::ConsoleCue::State::hold || c.state == online::ConsoleCue::State::rest ||
+          c.state == online::ConsoleCue::State::lead_in)
+        std::cerr << "\r    " << format_number(std::round(c.remaining_s * 10) / 10) << " s left   " << std::flush;
+      return;
+    }
+    if (tty && shown_index >= 0) std::cerr << "\n";
     shown = c.state;
     shown_index = c.index;
     print_cue(c);
