@@ -13,6 +13,7 @@ install(FILES ${PROJECT_BINARY_DIR}/include/midhmi/version.hpp DESTINATION ${CMA
 if(MIDHMI_BUILD_CLI)
   install(TARGETS midhmi_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+install(DIRECTORY protocols/ DESTINATION ${CMAKE_INSTALL_DATADIR}/midhmi/protocols FILES_MATCHING PATTERN "*.json")
 if(EXISTS ${PROJECT_SOURCE_DIR}/models)
   install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/midhmi/models FILES_MATCHING PATTERN "*.safetensors")
 endif()

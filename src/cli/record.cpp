@@ -63,7 +63,8 @@ int run_record(int argc, char** argv) {
             "A guided recording: shows a protocol's cues (the gesture to make, a countdown, the rest) on the console and the "
             "terminal, writes the device streams to a recording file as they arrive (SWMR: a crash loses at most the last "
             "second), and labels it from the cues. With --adapt, adapts a parent model on it once the protocol is done.");
-  args.required("protocol", "P.json", "the protocol: gestures, repetitions, hold, rest and lead-in times (protocols/*.json)")
+  args.required("protocol", "P.json|NAME", "the protocol: gestures, repetitions, hold, rest and lead-in times; a file, or a shipped one "
+                "by name: paper-grasps (the seven grasps), myo-dataset (the Myo Armband Dataset's gestures)")
       .required("emg", "URL", "the sEMG stream (armband protocol): tcp://, tcp-listen://, udp://, serial://, file://")
       .option("hand-imu", "URL", "the hand IMU (LP-BUS)")
       .option("forearm-imu", "URL", "the forearm IMU (LP-BUS)")
@@ -85,13 +86,13 @@ int run_record(int argc, char** argv) {
   add_key_options(args, {"emg", "hand-imu", "forearm-imu"});
   args.epilog(
       "Example, the paper's seven grasps once each (about 55 s) with the console:\n"
-      "  midhmi record --protocol protocols/paper-grasps.json --emg tcp-listen://127.0.0.1:7000 \\\n"
+      "  midhmi record --protocol paper-grasps --emg tcp-listen://127.0.0.1:7000 \\\n"
       "      --hand-imu tcp-listen://127.0.0.1:7001 --forearm-imu tcp-listen://127.0.0.1:7002 --out me.h5 \\\n"
       "      --console 127.0.0.1:8080 --adapt models/default-midhmi.safetensors --model-out me.safetensors\n"
       "Ctrl-C (SIGINT, SIGTERM) stops early and leaves a valid file with the labels of the cues completed.");
   if (!args.parse(argc, argv, std::cout)) return 0;
 
-  online::GuidedProtocol protocol = online::GuidedProtocol::load(args.get("protocol"));
+  online::GuidedProtocol protocol = online::GuidedProtocol::find(args.get("protocol"));
   std::optional<train::ParentModel> parent;
   if (auto p = args.get_optional("adapt")) {
     if (!args.has("model-out")) throw UsageError("--adapt needs --model-out, where the adapted model goes");

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "midhmi/core/error.hpp"
+#include "midhmi/models/default_model.hpp"
 
 namespace midhmi::online {
 
@@ -82,6 +83,13 @@ GuidedProtocol GuidedProtocol::load(const std::filesystem::path& path) {
   std::stringstream ss;
   ss << f.rdbuf();
   return parse(ss.str(), path.string());
+}
+
+GuidedProtocol GuidedProtocol::find(const std::string& name_or_path) {
+  std::error_code ec;
+  if (std::filesystem::exists(name_or_path, ec) || name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".json"))
+    return load(name_or_path);
+  return load(models::shipped_file("protocols", name_or_path + ".json", "protocol '" + name_or_path + "' (no such file, nor a shipped protocol)"));
 }
 
 std::vector<std::string> GuidedProtocol::classes() const {

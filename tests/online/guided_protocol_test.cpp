@@ -71,6 +71,12 @@ TEST(GuidedProtocol, TheShippedProtocolsNameTheirModelsClasses) {
   const GuidedProtocol myo = GuidedProtocol::load(test::source_dir() / "protocols/myo-dataset.json");
   EXPECT_EQ(myo.classes(), io::myo_dataset_gestures());
   EXPECT_NEAR(paper.duration_s(), 54, 1e-9);
+  // By name, as `midhmi record --protocol paper-grasps` finds it.
+  EXPECT_EQ(GuidedProtocol::find("paper-grasps").to_json(), paper.to_json());
+  EXPECT_EQ(GuidedProtocol::find("myo-dataset").gestures, myo.gestures);
+  EXPECT_NE(test::thrown_message<InputError>([] { GuidedProtocol::find("no-such-protocol"); })
+                .find("protocol 'no-such-protocol' (no such file, nor a shipped protocol) not found (looked in "),
+            std::string::npos);
 }
 
 // Runs a schedule in 20 ms steps; `ok(t)` says whether the streams deliver
