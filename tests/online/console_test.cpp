@@ -10,7 +10,10 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/online/command_json.hpp"
 #include "midhmi/online/console.hpp"
+#include "midhmi/online/recording_player.hpp"
 #include "midhmi/online/session.hpp"
+#include "cli_loopback.hpp"
+#include "small_session.hpp"
 // After Eigen: <resolv.h>, which httplib.h includes, defines _res, a name Eigen uses.
 #include <httplib.h>
 
@@ -272,6 +275,54 @@ TEST(Console, PublishingACommandAllocatesNothingOnceWarm) {
     console.publish_command(line);
     console.publish_energy(0.1 * i, rms);
   }
+  EXPECT_EQ(counter.count(), 0);
+}
+
+// Every channel the same signal scaled by c + 1: whatever the filters do
+// to it, the window's RMS of channel c is c + 1 times channel 0's.
+io::Recording scaled_channels() {
+  io::Recording r = test::small_recording(1.0, 3);
+  for (Eigen::Index c = 1; c < r.emg->data.cols(); ++c) r.emg->data.col(c) = r.emg->data.col(0) * float(c + 1);
+  return r;
+}
+
+TEST(ConsoleSink, PublishesEachWindowsRmsPerChannel) {
+  Decoder d = Decoder::from_file(test::small_model());
+  std::vector<float> before(8, -1.0f);
+  d.window_rms(before);
+  EXPECT_EQ(before, std::vector<float>(8, 0.0f)) << "zero before the first window";
+  Console console(setup(), any_port());
+  ConsoleSink sink(console, d);
+  long windows = 0;
+  std::vector<float> rms(8);
+  online::play_recording(d, scaled_channels(), [&](const DecoderOutput& o) {
+    sink.send(o, d.class_names(), {});
+    if (!o.gesture_valid) return;
+    ++windows;
+    d.window_rms(rms);
+    ASSERT_GT(rms[0], 0.0f);
+    for (int c = 1; c < 8; ++c) EXPECT_NEAR(rms[std::size_t(c)] / rms[0], float(c + 1), 1e-4f * float(c + 1)) << c;
+  }, "scaled");
+  ASSERT_GT(windows, 100);
+  const auto j = nlohmann::json::parse(console.status_json());
+  ASSERT_EQ(j["energy"]["rms"].size(), 8u);
+  EXPECT_NEAR(j["energy"]["rms"][7].get<double>() / j["energy"]["rms"][0].get<double>(), 8.0, 0.05) << "to the page's two decimals";
+  EXPECT_EQ(j["console"]["commands_published"].get<long>(), long(d.stats().windows + d.stats().holds));
+}
+
+TEST(ConsoleSink, SendingAllocatesNothingOnceWarm) {
+  if (!MIDHMI_FULL_ALLOCATION_COUNT) GTEST_SKIP() << "allocations are not counted under AddressSanitizer";
+  Decoder d = Decoder::from_file(test::small_model());
+  std::vector<DecoderOutput> outs;
+  online::play_recording(d, scaled_channels(), [&](const DecoderOutput& o) { outs.push_back(o); }, "scaled");
+  ASSERT_GT(outs.size(), 200u);
+  ConsoleOptions o = any_port();
+  o.history = 64;
+  Console console(setup(), o);
+  ConsoleSink sink(console, d);
+  for (std::size_t i = 0; i < 128; ++i) sink.send(outs[i], d.class_names(), {});  // every slot has held a line
+  test::AllocationCounter counter;
+  for (std::size_t i = 128; i < outs.size(); ++i) sink.send(outs[i], d.class_names(), {});
   EXPECT_EQ(counter.count(), 0);
 }
 
