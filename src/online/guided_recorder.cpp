@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -42,15 +43,22 @@ struct GuidedRecorder::Impl {
   std::vector<int> label_index;    // protocol class -> index into the file's label names
   std::filesystem::path out_path;
   std::string notes_text;
-  io::RecordingWriter writer;
+  std::optional<io::RecordingWriter> writer;  // created once the streams are open: a bad URL leaves no file
   long dropped = 0;
   // The energy map: a ring of the newest sEMG samples.
   std::vector<float> energy_ring, rms;
   std::size_t energy_at = 0, energy_filled = 0;
 
   Impl(GuidedProtocol p, const GuidedStreams& s, const std::filesystem::path& out, GuidedRecorderOptions opt)
-      : o(std::move(opt)), schedule(std::move(p), o.pause_after_s), urls(s), out_path(out), notes_text(info_for(o, schedule.protocol(), s).notes),
-        writer(out, info_for(o, schedule.protocol(), s)) {
+      : o(std::move(opt)), schedule(std::move(p), o.pause_after_s), urls(s), out_path(out), notes_text(info_for(o, schedule.protocol(), s).notes) {
+    const std::vector<std::string> classes = schedule.protocol().classes();
+    if (o.label_names.empty()) o.label_names = classes;
+    for (const auto& c : classes) {
+      const auto it = std::find(o.label_names.begin(), o.label_names.end(), c);
+      if (it == o.label_names.end())
+        throw ConfigError("protocol '" + schedule.protocol().name + "': its class '" + c + "' is not among the label names");
+      label_index.push_back(int(it - o.label_names.begin()));
+    }
     o.reader.emg_channels = o.emg_channels;
     o.reader.emg_rate_hz = o.emg_rate_hz;
     o.reader.device_clock = false;  // the cues are on this machine's clock: so are the samples
@@ -68,18 +76,11 @@ struct GuidedRecorder::Impl {
     last_seen.assign(inputs.size(), -1);
     written.assign(inputs.size(), 0);
     in_period.assign(inputs.size(), 0);
-    writer.declare_emg(o.emg_channels, o.emg_rate_hz, o.emg_layout);
-    if (!s.hand.empty()) writer.declare_imu("imu_hand", o.imu_rate_hz, GravityMode::included, true, true, true);
-    if (!s.forearm.empty()) writer.declare_imu("imu_forearm", o.imu_rate_hz, GravityMode::included, true, true, true);
-    const std::vector<std::string> classes = schedule.protocol().classes();
-    if (o.label_names.empty()) o.label_names = classes;
-    for (const auto& c : classes) {
-      const auto it = std::find(o.label_names.begin(), o.label_names.end(), c);
-      if (it == o.label_names.end())
-        throw ConfigError("protocol '" + schedule.protocol().name + "': its class '" + c + "' is not among the label names");
-      label_index.push_back(int(it - o.label_names.begin()));
-    }
-    writer.declare_labels(o.label_names);
+    writer.emplace(out, info_for(o, schedule.protocol(), s));
+    writer->declare_emg(o.emg_channels, o.emg_rate_hz, o.emg_layout);
+    if (!s.hand.empty()) writer->declare_imu("imu_hand", o.imu_rate_hz, GravityMode::included, true, true, true);
+    if (!s.forearm.empty()) writer->declare_imu("imu_forearm", o.imu_rate_hz, GravityMode::included, true, true, true);
+    writer->declare_labels(o.label_names);
     const std::size_t window = std::size_t(std::max(1.0, std::round(0.1 * o.emg_rate_hz)));  // 100 ms
     energy_ring.assign(window * std::size_t(o.emg_channels), 0.0f);
     rms.assign(std::size_t(o.emg_channels), 0.0f);
@@ -175,9 +176,9 @@ struct GuidedRecorder::Impl {
       if (b.t.empty()) continue;
       const Eigen::Index n = Eigen::Index(b.t.size());
       if (inputs[k]->role() == StreamRole::emg) {
-        writer.append_emg(b.t, Eigen::Map<const io::Rows<float>>(b.emg.data(), n, o.emg_channels));
+        writer->append_emg(b.t, Eigen::Map<const io::Rows<float>>(b.emg.data(), n, o.emg_channels));
       } else {
-        writer.append_imu(stream_name(inputs[k]->role()), b.t, Eigen::Map<const io::Rows<double>>(b.acc.data(), n, 3),
+        writer->append_imu(stream_name(inputs[k]->role()), b.t, Eigen::Map<const io::Rows<double>>(b.acc.data(), n, 3),
                           Eigen::Map<const io::Rows<double>>(b.gyro.data(), n, 3), Eigen::Map<const io::Rows<double>>(b.quat.data(), n, 4));
       }
       written[k] += long(n);
@@ -195,7 +196,7 @@ struct GuidedRecorder::Impl {
       z.push_back(l.t_end);
       g.push_back(label_index[std::size_t(l.label)]);
     }
-    writer.append_labels(a, z, g);
+    writer->append_labels(a, z, g);
   }
 
   // Which stream is silent, or "" when every one delivers.
@@ -293,8 +294,11 @@ GuidedResult GuidedRecorder::run(const std::atomic<bool>* stop) {
     }
   } catch (...) {
     for (auto& in : m.inputs) in->stop();
-    m.writer.close();  // what was written stays readable
-    m.rewrite_notes();
+    try {  // what was written stays readable; the first error is the one reported
+      m.writer->close();
+      m.rewrite_notes();
+    } catch (...) {
+    }
     throw;
   }
   for (auto& in : m.inputs) in->stop();
@@ -303,7 +307,7 @@ GuidedResult GuidedRecorder::run(const std::atomic<bool>* stop) {
   m.write_labels();
   result.completed = m.schedule.done();
   show(m.inbox.now(), "");
-  m.writer.close();
+  m.writer->close();
   m.rewrite_notes();
   if (m.o.refine_onsets) result.onsets = m.refine();
   for (std::size_t k = 0; k < m.inputs.size(); ++k) {

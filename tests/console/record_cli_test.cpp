@@ -191,6 +191,10 @@ TEST_F(RecordCli, BadArgumentsAreNamedAndNothingIsWritten) {
   r = run_cli("record --protocol " + (*dir_ / "myo.json").string() + " --emg tcp-listen://127.0.0.1:0 --out " + (*dir_ / "never.h5").string() +
               " --adapt " + small_model() + " --model-out x.safetensors");
   EXPECT_NE(r.err.find("the protocol's class 'Neutral' is not one of the model's"), std::string::npos) << r.err;
+  // A stream that cannot be opened: named, and no file is left behind.
+  r = run_cli("record --protocol " + (*dir_ / "short.json").string() + " --emg bogus://127.0.0.1:7000 --out " + (*dir_ / "never.h5").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("bogus://127.0.0.1:7000"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(*dir_ / "never.h5"));
 }
 

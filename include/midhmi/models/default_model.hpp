@@ -14,7 +14,7 @@ std::filesystem::path default_model_for(int emg_channels);
 
 /// A file shipped with midhmi in `folder` ("models", "protocols"): looked
 /// for in $MIDHMI_MODELS (models only), beside an installed program
-/// (bin/../share/midhmi/<folder>), in the install prefix, then in the
+/// (bin/../share/midhmi/FOLDER), in the install prefix, then in the
 /// source tree; InputError naming `what` and where it looked when absent.
 std::filesystem::path shipped_file(const std::string& folder, const std::string& name, const std::string& what);
 

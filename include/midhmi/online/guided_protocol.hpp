@@ -43,7 +43,7 @@ struct GuidedProtocol {
   /// Reads and parses a file; InputError naming it.
   static GuidedProtocol load(const std::filesystem::path& path);
   /// A protocol file, or the name of one shipped with midhmi
-  /// ("paper-grasps", "myo-dataset": protocols/<name>.json, installed in
+  /// ("paper-grasps", "myo-dataset": protocols/NAME.json, installed in
   /// share/midhmi/protocols); InputError naming it when it is neither.
   static GuidedProtocol find(const std::string& name_or_path);
   /// The label classes: the rest first, then the gestures in protocol order.
