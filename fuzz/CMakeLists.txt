@@ -14,7 +14,7 @@ foreach(lib midhmi_runtime midhmi_tools)
   target_link_options(${lib} PRIVATE -fsanitize=address,undefined)
 endforeach()
 
-set(MIDHMI_FUZZ_TARGETS lpbus myo myo_bridge armband auth safetensors csv recording protocol)
+set(MIDHMI_FUZZ_TARGETS lpbus myo myo_bridge armband auth safetensors csv recording protocol command)
 foreach(name IN LISTS MIDHMI_FUZZ_TARGETS)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${MIDHMI_FUZZ_SANITIZE} ${MIDHMI_WARNINGS})

@@ -17,6 +17,7 @@
 #include "midhmi/drivers/myo_bridge.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi/io/safetensors.hpp"
+#include "midhmi/online/command_json.hpp"
 
 namespace fs = std::filesystem;
 using Bytes = std::vector<std::uint8_t>;
@@ -221,6 +222,30 @@ void protocol_seeds() {
                                         R"("hold_s":0.5,"rest_s":0.25,"lead_in_s":0})"));
 }
 
+// Command lines as serve writes them: a window, and a hold without a pose.
+void command_seeds() {
+  const auto plain = [](const std::string& s) { return std::vector<std::uint8_t>(s.begin(), s.end()); };
+  const std::vector<std::string> classes = {"Re", "CG"};
+  DecoderOutput o;
+  o.t = 1.5;
+  o.window = 40;
+  o.valid = true;
+  o.gesture_valid = true;
+  o.probabilities = Eigen::VectorXf::Constant(2, 0.5f);
+  o.predicted = 1;
+  o.gesture = 1;
+  o.grip_force = 3.25;
+  std::string line;
+  online::format_command(line, o, classes, {.concealed = 2, .latency_s = 0.004});
+  seed("command", "window", plain(line));
+  o.valid = false;
+  o.flags = kEmgSilent;
+  o.window = -1;
+  o.has_pose = false;
+  online::format_command(line, o, classes, {});
+  seed("command", "hold_without_pose", plain(line));
+}
+
 void csv_seeds() {
   seed("csv", "plain", text("emg_0,emg_1\n1,2\n3,4\n5,6.5\n", 0x01));
   seed("csv", "time_label_force",
@@ -293,6 +318,7 @@ int main(int argc, char** argv) {
   safetensors_seeds();
   csv_seeds();
   protocol_seeds();
+  command_seeds();
   const fs::path tmp = fs::temp_directory_path() / ("midhmi-fuzz-seeds-" + std::to_string(::getpid()));
   fs::create_directories(tmp);
   recording_seeds(tmp);

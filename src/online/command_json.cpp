@@ -198,6 +198,8 @@ Command parse_command(std::string_view line) {
     j = json::parse(line);
   } catch (const json::parse_error& e) {
     throw InputError(std::string("command: not JSON (") + e.what() + ")");
+  } catch (const json::out_of_range&) {  // a number beyond double's range: 1e999
+    throw InputError("command: a number out of range");
   }
   if (!j.is_object()) throw InputError("command: not a JSON object");
   Command c;

@@ -41,6 +41,8 @@ GuidedProtocol GuidedProtocol::parse(const std::string& text, const std::string&
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError(source + ": not a JSON protocol (byte " + std::to_string(e.byte) + ")");
+  } catch (const json::out_of_range&) {  // a number beyond double's range: 1e999
+    throw InputError(source + ": a number out of range");
   }
   if (!j.is_object()) throw InputError(source + ": a protocol is a JSON object");
   GuidedProtocol p;

@@ -120,6 +120,7 @@ TEST(CommandJson, BadLinesNameWhatIsWrong) {
   };
   expect_error("{\"t\":1", "not JSON");
   expect_error("[1,2]", "not a JSON object");
+  expect_error("{\"t\":1e999}", "a number out of range");  // what a network can send to `midhmi console`
   std::string no_grip = line;
   no_grip.replace(no_grip.find("\"grip_force\""), 12, "\"grip_farce\"");
   expect_error(no_grip, "'grip_force'");

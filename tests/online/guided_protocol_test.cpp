@@ -37,6 +37,7 @@ TEST(GuidedProtocol, ParsesAndDerivesClassesAndDuration) {
 TEST(GuidedProtocol, ErrorsNameTheFileAndTheField) {
   const auto msg = [](const std::string& text) { return test::thrown_message<InputError>([&] { GuidedProtocol::parse(text, "p.json"); }); };
   EXPECT_EQ(msg("{\"name\": x}"), "p.json: not a JSON protocol (byte 10)");
+  EXPECT_EQ(msg(R"({"name":"x","gestures":["CG"],"hold_s":1e999})"), "p.json: a number out of range") << "found by fuzz_protocol";
   EXPECT_EQ(msg(R"({"gestures":["CG"]})"), "p.json: protocol field 'name' is missing");
   EXPECT_EQ(msg(R"({"name":"x"})"), "p.json: protocol field 'gestures' is missing");
   EXPECT_EQ(msg(R"({"name":"x","gestures":[]})"), "p.json: protocol field 'gestures' must be a non-empty array of class names");
