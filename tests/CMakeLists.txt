@@ -72,5 +72,11 @@ endif()
 # Every public declaration of the runtime library's headers is documented:
 # Doxygen (docs/Doxyfile) warns about any that is not, and about broken doc
 # comments. Skipped (77) without doxygen.
+# Every #include "midhmi/..." of the library follows docs/architecture.md's module table.
+if(MIDHMI_SYSTEM_PYTHON)
+  add_test(NAME include_directions COMMAND ${MIDHMI_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check-includes.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(include_directions PROPERTIES LABELS docs)
+endif()
+
 add_test(NAME api_docs COMMAND ${PROJECT_SOURCE_DIR}/scripts/api-docs.sh --check ${CMAKE_CURRENT_BINARY_DIR}/api_docs)
 set_tests_properties(api_docs PROPERTIES LABELS docs SKIP_RETURN_CODE 77 TIMEOUT 300)
