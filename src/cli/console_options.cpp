@@ -1,5 +1,6 @@
 #include "console_options.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sys/stat.h>
@@ -24,15 +25,19 @@ namespace {
 std::string read_token_file(const std::string& path) {
   struct stat st{};
   if (::stat(path.c_str(), &st) != 0) throw InputError(path + ": no such token file");
-  if (st.st_mode & 077) throw InputError(path + ": the token file may be read by others (mode " + std::to_string(st.st_mode & 0777) + "); chmod 600 it");
+  if (st.st_mode & 077) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%03o", unsigned(st.st_mode & 0777));
+    throw InputError(path + ": the token file may be read by others (mode " + mode + "); chmod 600 it");
+  }
   std::ifstream f(path);
   std::string token;
   std::getline(f, token);
   while (!token.empty() && (token.back() == '\r' || token.back() == ' ')) token.pop_back();
   if (token.size() < 16) throw InputError(path + ": the token must be at least 16 characters");
   for (char c : token)
-    if (c <= ' ' || c == '&' || c == '#' || c == '%' || c == '+' || c > '~')
-      throw InputError(path + ": the token holds a character a URL would have to escape; use letters and digits");
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '_'))
+      throw InputError(path + ": the token may hold letters, digits, '-' and '_' only (it travels in a URL)");
   return token;
 }
 

@@ -6,8 +6,11 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include "args.hpp"
 #include "commands.hpp"
@@ -103,42 +106,60 @@ int run_record(int argc, char** argv) {
   const long epochs = args.get_int("epochs"), threads = args.get_int("threads");
   if (epochs < 1 || threads < 1) throw UsageError("--epochs and --threads must be at least 1");
 
+  // A recording is never written over: what was recorded before is kept.
+  if (std::error_code ec; std::filesystem::exists(args.get("out"), ec))
+    throw UsageError("--out " + args.get("out") + " exists already: give a new name (a recording is never overwritten)");
   online::GuidedRecorderOptions o;
   o.emg_channels = 64;
   o.emg_rate_hz = 2000;
+  std::vector<std::string> parent_classes;
   if (parent) {
-    const auto& adf = parent->metadata.networks.at("adf");
-    o.emg_channels = adf.value("emg_channels", 64);
+    try {
+      const auto adf = parent->metadata.networks.find("adf");
+      if (adf == parent->metadata.networks.end()) throw UsageError("--adapt " + parent->name + ": it has no gesture network ('adf') to adapt");
+      o.emg_channels = adf->value("emg_channels", 64);
+      parent_classes = adf->at("classes").get<std::vector<std::string>>();
+    } catch (const nlohmann::json::exception&) {
+      throw UsageError("--adapt " + parent->name + ": its gesture network's configuration has no channel count or classes");
+    }
     o.emg_rate_hz = parent->metadata.window.rate_hz;
   }
   if (args.has("emg-channels")) o.emg_channels = int(args.get_int("emg-channels"));
   if (args.has("emg-rate")) o.emg_rate_hz = args.get_double("emg-rate");
   if (o.emg_channels < 1 || o.emg_channels > 1024) throw UsageError("--emg-channels must be 1..1024");
-  if (!(o.emg_rate_hz > 0)) throw UsageError("--emg-rate must be positive");
+  if (!(o.emg_rate_hz > 0 && o.emg_rate_hz <= 100000)) throw UsageError("--emg-rate must lie in (0, 100000] Hz");
   o.emg_layout = args.get_optional("layout").value_or(o.emg_channels == 64 ? "4x16" : o.emg_channels == 8 ? "1x8" : "");
+  if (!o.emg_layout.empty()) {
+    int rows = 0, columns = 0;
+    char tail = 0;
+    if (std::sscanf(o.emg_layout.c_str(), "%dx%d%c", &rows, &columns, &tail) != 2 || rows < 1 || columns < 1 || rows * columns != o.emg_channels)
+      throw UsageError("--layout " + o.emg_layout + ": expected ROWSxCOLUMNS with " + std::to_string(o.emg_channels) + " electrodes in all");
+  }
   o.imu_rate_hz = args.get_double("imu-rate");
+  if (!(o.imu_rate_hz > 0 && o.imu_rate_hz <= 100000)) throw UsageError("--imu-rate must lie in (0, 100000] Hz");
   o.pause_after_s = args.get_double("pause-after");
-  if (!(o.pause_after_s > 0)) throw UsageError("--pause-after must be positive");
+  if (!(o.pause_after_s > 0 && o.pause_after_s <= 60)) throw UsageError("--pause-after must lie in (0, 60] s");
   o.reader.lpbus_config = drivers::lpbus::Config::parse(args.get("lpbus-config"));
   o.refine_onsets = args.has("refine-onsets");
   o.info.subject = args.get("subject");
   o.info.session = args.get("session");
   if (parent) {
-    const auto& classes = parent->metadata.networks.at("adf").at("classes");
     for (const auto& name : protocol.classes())
-      if (std::find(classes.begin(), classes.end(), name) == classes.end())
-        throw UsageError("--adapt " + parent->name + ": the protocol's class '" + name + "' is not one of the model's " + classes.dump());
-    o.label_names = classes.get<std::vector<std::string>>();  // so that the file trains the parent
+      if (std::find(parent_classes.begin(), parent_classes.end(), name) == parent_classes.end())
+        throw UsageError("--adapt " + parent->name + ": the protocol's class '" + name + "' is not one of the model's " +
+                         nlohmann::json(parent_classes).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+    o.label_names = parent_classes;  // so that the file trains the parent
   }
 
   online::GuidedStreams streams{args.get("emg"), args.get_optional("hand-imu").value_or(""), args.get_optional("forearm-imu").value_or(""),
                                 link_key(args, "emg"), link_key(args, "hand-imu"), link_key(args, "forearm-imu")};
-  online::GuidedRecorder recorder(protocol, streams, args.get("out"), o);
+  // The console first: a busy port or a bad token file stops here, before any file exists.
   std::unique_ptr<online::Console> console =
       open_console(args, "record",
                    {.mode = online::ConsoleMode::record, .source = args.get("protocol"), .classes = protocol.classes(),
                     .layout = o.emg_layout, .emg_channels = o.emg_channels, .window_step_s = 0.1},
                    streams.emg_key);
+  online::GuidedRecorder recorder(protocol, streams, args.get("out"), o);
   if (console) recorder.attach_console(*console);
   online::ConsoleCue::State shown = online::ConsoleCue::State::done;
   int shown_index = -1;

@@ -83,14 +83,21 @@ std::pair<std::string, int> split_bind(const std::string& bind) {
 
 // Lines are kept in slots that keep their capacity: once every slot has
 // held a command, copying one in allocates nothing.
+constexpr std::size_t kMaxLine = 16384;  // bytes of one command line, at most
+
 struct LineRing {
   std::vector<std::string> slots;
   long next = 0;  // sequence number of the next line
   explicit LineRing(std::size_t n) : slots(n) {
-    for (auto& s : slots) s.reserve(2048);
+    for (auto& s : slots) s.reserve(2048);  // a 64-class command is under 2 kB
   }
   void push(std::string_view line) {
-    slots[std::size_t(next % long(slots.size()))].assign(line);
+    std::string& s = slots[std::size_t(next % long(slots.size()))];
+    s.assign(line);
+    // A CR or LF inside a line (JSON whitespace) would end an event's data
+    // line early: a space instead.
+    for (char& c : s)
+      if (c == '\r' || c == '\n') c = ' ';
     ++next;
   }
   long oldest() const { return std::max(0L, next - long(slots.size())); }
@@ -151,12 +158,21 @@ struct Console::Impl {
     }
     // Loopback without a token: only a Host that names the loopback.
     std::string h = req.get_header_value("Host");
-    if (!h.empty() && h.front() == '[') {
+    if (h.empty()) return false;  // every HTTP/1.1 client names it
+    const auto port_only = [](std::string_view rest) {  // "" or ":digits"
+      if (rest.empty()) return true;
+      if (rest.front() != ':' || rest.size() == 1) return false;
+      return std::all_of(rest.begin() + 1, rest.end(), [](char c) { return c >= '0' && c <= '9'; });
+    };
+    if (h.front() == '[') {
       const std::size_t end = h.find(']');
-      h = end == std::string::npos ? h : h.substr(1, end - 1);
+      if (end == std::string::npos || !port_only(std::string_view(h).substr(end + 1))) return false;
+      h = h.substr(1, end - 1);
     } else if (const std::size_t colon = h.rfind(':'); colon != std::string::npos) {
+      if (!port_only(std::string_view(h).substr(colon))) return false;
       h = h.substr(0, colon);
     }
+    if (h.empty()) return false;
     return is_loopback_host(h);
   }
 
@@ -179,7 +195,8 @@ struct Console::Impl {
     s += ",\"energy\":" + energy_json() + ",\"links\":" + links + ",\"cue\":" + cue;
     s += ",\"console\":{\"requests\":" + std::to_string(counts.requests) + ",\"refused\":" + std::to_string(counts.refused) +
          ",\"streams_open\":" + std::to_string(counts.streams_open) + ",\"events\":" + std::to_string(counts.events) +
-         ",\"commands_published\":" + std::to_string(counts.commands_published) + "}}";
+         ",\"commands_published\":" + std::to_string(counts.commands_published) +
+         ",\"commands_refused\":" + std::to_string(counts.commands_refused) + "}}";
     return s;
   }
   static std::string trimmed(const std::string& line) {
@@ -222,7 +239,7 @@ struct Console::Impl {
       out.clear();
       events = 0;
       std::unique_lock lock(mutex);
-      news.wait_for(lock, period, [&] { return stopping; });
+      news.wait_for(lock, period, [&] { return stopping || cue_seq > cue_seen; });  // a cue goes out at once
       last = stopping;  // what is new goes out once more: the session's last commands too
       if (lines.next > seq) {
         long missed = 0;
@@ -279,15 +296,18 @@ Console::Console(ConsoleSetup setup, ConsoleOptions options) {
                                 {"layout", m.setup.layout},
                                 {"channels", m.setup.emg_channels},
                                 {"window_step_s", m.setup.window_step_s}};
-    m.hello = h.dump();
+    m.hello = h.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);  // a path need not be UTF-8
   }
 
   const std::size_t streams = std::max<std::size_t>(1, m.options.max_streams);
   // One thread per open connection: the streams, and room for the page and /status beside them.
   m.server.new_task_queue = [streams] { return new httplib::ThreadPool(streams + 4); };
   m.server.set_keep_alive_max_count(100);
-  m.server.set_read_timeout(5, 0);
-  m.server.set_write_timeout(5, 0);
+  // Short: an idle keep-alive connection or a stalled browser holds the
+  // console's end (and so the session's) up to these.
+  m.server.set_keep_alive_timeout(1);
+  m.server.set_read_timeout(1, 0);
+  m.server.set_write_timeout(1, 0);
   m.server.set_payload_max_length(4096);  // it takes no bodies
   // SO_REUSEADDR alone: httplib's default adds SO_REUSEPORT, with which a
   // second console on the same port would bind too and share the browsers.
@@ -376,7 +396,12 @@ std::string Console::url() const {
 int Console::port() const noexcept { return impl_->port; }
 
 void Console::publish_command(std::string_view line) noexcept {
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.remove_suffix(1);
   std::lock_guard lock(impl_->mutex);
+  if (line.size() > kMaxLine) {  // no command is this long: refused, not copied
+    ++impl_->counts.commands_refused;
+    return;
+  }
   impl_->lines.push(line);
   ++impl_->counts.commands_published;
 }
@@ -401,7 +426,7 @@ void Console::publish_cue(const ConsoleCue& c) {
                               {"next", c.next},                    {"index", c.index},
                               {"total", c.total},                  {"remaining_s", std::round(std::max(0.0, c.remaining_s) * 100) / 100},
                               {"duration_s", c.duration_s},        {"message", c.message}};
-  std::string s = j.dump();
+  std::string s = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::lock_guard lock(impl_->mutex);
   impl_->cue.swap(s);
   ++impl_->cue_seq;

@@ -106,7 +106,7 @@ std::string GuidedProtocol::to_json() const {
   nlohmann::ordered_json j = {{"name", name},           {"description", description}, {"rest", rest},
                               {"gestures", gestures},   {"repetitions", repetitions}, {"hold_s", hold_s},
                               {"rest_s", rest_s},       {"lead_in_s", lead_in_s}};
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::vector<Cue> cue_sequence(const GuidedProtocol& p) {

@@ -93,7 +93,7 @@ struct GuidedRecorder::Impl {
                                                           {"devices", {{"emg", s.emg}, {"imu_hand", s.hand}, {"imu_forearm", s.forearm}}},
                                                           {"labels", "cues"}}}};
     if (!o.info.notes.empty()) notes["notes"] = o.info.notes;
-    i.notes = notes.dump();
+    i.notes = notes.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);  // a URL need not be UTF-8
     return i;
   }
 
@@ -104,7 +104,7 @@ struct GuidedRecorder::Impl {
     for (const auto& g : schedule.gaps()) gaps.push_back({{"t_start", g.t_start}, {"t_end", g.t_end}, {"cue", g.cue}});
     notes["guided_recording"]["gaps"] = std::move(gaps);
     notes["guided_recording"]["completed"] = schedule.done();
-    io::rewrite_recording_notes(out_path, notes.dump());
+    io::rewrite_recording_notes(out_path, notes.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }
 
   // The labels moved to the sEMG's onsets; the file written anew (whole,
@@ -122,7 +122,7 @@ struct GuidedRecorder::Impl {
                        {"reason", c.reason}});
     notes["guided_recording"]["labels"] = "cues, onsets refined from the sEMG energy";
     notes["guided_recording"]["onsets"] = std::move(moved);
-    r.notes = notes.dump();
+    r.notes = notes.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     io::write_recording(out_path, r);
     return changes;
   }
@@ -160,6 +160,8 @@ struct GuidedRecorder::Impl {
             b.quat.insert(b.quat.end(), &r[kRowHeader + 6], &r[kRowHeader] + 10);
           }
           ++in_period[k];
+          // Arrival, not the sample's mapped time: a device clock still being
+          // mapped (a new connection) must not look like a silence.
           last_seen[k] = now;
         } else {
           ++dropped;
@@ -217,10 +219,15 @@ struct GuidedRecorder::Impl {
   void energy(std::span<float> out) const {
     const std::size_t c = std::size_t(o.emg_channels);
     const std::size_t n = energy_filled;
+    // RMS about each channel's mean: an electrode's offset is no energy.
     for (std::size_t ch = 0; ch < c && ch < out.size(); ++ch) {
-      double s = 0;
-      for (std::size_t i = 0; i < n; ++i) s += double(energy_ring[i * c + ch]) * energy_ring[i * c + ch];
-      out[ch] = n ? float(std::sqrt(s / double(n))) : 0.0f;
+      double s = 0, s2 = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double v = energy_ring[i * c + ch];
+        s += v;
+        s2 += v * v;
+      }
+      out[ch] = n ? float(std::sqrt(std::max(0.0, s2 / double(n) - (s / double(n)) * (s / double(n))))) : 0.0f;
     }
   }
 
@@ -245,6 +252,10 @@ struct GuidedRecorder::Impl {
 GuidedRecorder::GuidedRecorder(GuidedProtocol protocol, const GuidedStreams& streams, const std::filesystem::path& out,
                                GuidedRecorderOptions options) {
   if (streams.emg.empty()) throw ConfigError("a guided recording needs the sEMG stream");
+  if (options.emg_channels < 1 || options.emg_channels > 1024) throw ConfigError("a guided recording: emg_channels must be 1..1024");
+  if (!(options.emg_rate_hz > 0 && options.emg_rate_hz <= 100000) || !(options.imu_rate_hz > 0 && options.imu_rate_hz <= 100000))
+    throw ConfigError("a guided recording: the sEMG and IMU rates must lie in (0, 100000] Hz");
+  if (!(options.pause_after_s > 0 && options.pause_after_s <= 60)) throw ConfigError("a guided recording: pause_after_s must lie in (0, 60] s");
   impl_ = std::make_unique<Impl>(std::move(protocol), streams, out, std::move(options));
 }
 
@@ -265,14 +276,15 @@ GuidedResult GuidedRecorder::run(const std::atomic<bool>* stop) {
   show(m.inbox.now(), "");
   try {
     while (!m.schedule.done() && !(stop && stop->load())) {
+      std::vector<std::string> messages;
       {
         std::unique_lock lock(m.inbox.mutex);
         m.inbox.news.wait_for(lock, std::chrono::milliseconds(20), [&] { return m.inbox.changed; });
-        for (auto& msg : m.inbox.messages) {
-          result.messages.push_back(msg);
-          if (on_message_) on_message_(msg);
-        }
-        m.inbox.messages.clear();
+        messages.swap(m.inbox.messages);
+      }
+      for (auto& msg : messages) {  // outside the lock: the readers never wait for the terminal
+        if (on_message_) on_message_(msg);
+        result.messages.push_back(std::move(msg));
       }
       const double now = m.inbox.now();
       m.collect(now);
@@ -292,6 +304,10 @@ GuidedResult GuidedRecorder::run(const std::atomic<bool>* stop) {
         last_status = now;
       }
     }
+    for (auto& in : m.inputs) in->stop();
+    m.collect(m.inbox.now());
+    m.write();
+    m.write_labels();
   } catch (...) {
     for (auto& in : m.inputs) in->stop();
     try {  // what was written stays readable; the first error is the one reported
@@ -301,10 +317,6 @@ GuidedResult GuidedRecorder::run(const std::atomic<bool>* stop) {
     }
     throw;
   }
-  for (auto& in : m.inputs) in->stop();
-  m.collect(m.inbox.now());
-  m.write();
-  m.write_labels();
   result.completed = m.schedule.done();
   show(m.inbox.now(), "");
   m.writer->close();

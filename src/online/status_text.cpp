@@ -91,7 +91,7 @@ std::string status_json(const SessionStatus& s) {
                               {"holds", d.holds},
                               {"latency_p50_ms", ms(s.period_latency_p50_s)},
                               {"latency_p99_ms", ms(s.period_latency_p99_s)}};
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);  // a URL need not be UTF-8
 }
 
 }  // namespace midhmi::online

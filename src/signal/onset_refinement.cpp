@@ -70,16 +70,18 @@ std::vector<OnsetChange> refine_onsets(const io::EmgStream& emg, io::LabelStream
     }
     const double threshold = std::sqrt(rest * hold);  // halfway on a log scale: energy spans decades
     const auto [s0, s1] = span_of(t, std::max(labels.t_start[i - 1], a - o.search_before_s), std::min(b, a + o.search_after_s));
+    // Crossings, not levels: a release still above the threshold at the
+    // search's start is not the onset.
     std::size_t on = s1;
-    for (std::size_t k = s0; k < s1; ++k)
-      if (env[k] >= threshold) {
+    for (std::size_t k = s0 + 1; k < s1; ++k)
+      if (env[k - 1] < threshold && env[k] >= threshold) {
         on = k;
         break;
       }
     const auto [e0, e1] = span_of(t, std::max(t[std::min(on, t.size() - 1)], b - o.search_before_s), std::min(labels.t_end[i + 1], b + o.search_after_s));
     std::size_t off = e1;
-    for (std::size_t k = e0; k < e1; ++k)
-      if (env[k] < threshold) {
+    for (std::size_t k = e0 + 1; k < e1; ++k)
+      if (env[k - 1] >= threshold && env[k] < threshold) {
         off = k;
         break;
       }

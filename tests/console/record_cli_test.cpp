@@ -191,6 +191,14 @@ TEST_F(RecordCli, BadArgumentsAreNamedAndNothingIsWritten) {
   r = run_cli("record --protocol " + (*dir_ / "myo.json").string() + " --emg tcp-listen://127.0.0.1:0 --out " + (*dir_ / "never.h5").string() +
               " --adapt " + small_model() + " --model-out x.safetensors");
   EXPECT_NE(r.err.find("the protocol's class 'Neutral' is not one of the model's"), std::string::npos) << r.err;
+  // A recording is never written over.
+  write_file(*dir_ / "kept.h5", "earlier");
+  r = run_cli("record --protocol " + (*dir_ / "short.json").string() + " --emg tcp-listen://127.0.0.1:0 --out " + (*dir_ / "kept.h5").string());
+  EXPECT_NE(r.err.find("exists already"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(*dir_ / "kept.h5"), "earlier");
+  r = run_cli("record --protocol " + (*dir_ / "short.json").string() + " --emg tcp-listen://127.0.0.1:0 --out " +
+              (*dir_ / "never.h5").string() + " --layout 3x3");
+  EXPECT_NE(r.err.find("--layout 3x3: expected ROWSxCOLUMNS with 64 electrodes in all"), std::string::npos) << r.err;
   // A stream that cannot be opened: named, and no file is left behind.
   r = run_cli("record --protocol " + (*dir_ / "short.json").string() + " --emg bogus://127.0.0.1:7000 --out " + (*dir_ / "never.h5").string());
   EXPECT_NE(r.exit_code, 0);

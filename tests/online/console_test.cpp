@@ -117,7 +117,8 @@ TEST(Console, StreamsEveryCommandInOrderAfterTheHello) {
   std::atomic<bool> done{false};
   std::thread publisher([&] {
     // Wait for the stream to open, then publish 60 commands at 200 Hz.
-    while (console.counters().streams_open == 0 && !done) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    // Once the hello has gone out, the stream has its starting point.
+    while (console.counters().events == 0 && !done) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     for (long w = 0; w < 60; ++w) {
       console.publish_command(command_line(w, double(w)));
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -204,6 +205,8 @@ TEST(Console, OnTheLoopbackOnlyALoopbackHostIsAnswered) {
   // What a page elsewhere sends through DNS rebinding: its own name.
   EXPECT_EQ(c.Get("/status", {{"Host", "evil.example:" + std::to_string(console.port())}})->status, 403);
   EXPECT_EQ(c.Get("/status", {{"Host", "127.evil.example"}})->status, 403);
+  EXPECT_EQ(c.Get("/status", {{"Host", "[::1]evil.example"}})->status, 403);
+  EXPECT_EQ(c.Get("/status", {{"Host", "127.0.0.1:80evil"}})->status, 403);
   EXPECT_EQ(c.Get("/status", {{"Host", "localhost:" + std::to_string(console.port())}})->status, 200);
   EXPECT_EQ(c.Get("/status")->status, 200);
 }

@@ -102,6 +102,7 @@ struct ConsoleCounters {
   long streams_refused = 0;  ///< event streams refused for max_streams
   long events = 0;           ///< events sent, over every stream
   long commands_published = 0;  ///< commands the session gave it
+  long commands_refused = 0;    ///< lines longer than any command (16 KiB), not kept
 };
 
 /// The embedded web server of the console: one per session.
@@ -122,7 +123,8 @@ class Console {
   int port() const noexcept;
 
   /// One command as its JSON line (format_command's, with or without the
-  /// newline). Session's thread; copies under a short lock.
+  /// newline; a CR or LF inside becomes a space; over 16 KiB, refused and
+  /// counted). Session's thread; copies under a short lock.
   void publish_command(std::string_view line) noexcept;
   /// The sEMG RMS of the newest window, one value per channel (µV).
   void publish_energy(double t, std::span<const float> rms) noexcept;

@@ -106,7 +106,7 @@ class CueSchedule {
   bool done() const noexcept { return next_ >= cues_.size(); }
   /// Waiting for the streams to start or to come back.
   bool paused() const noexcept { return paused_; }
-  /// The pauses so far (the one in progress with t_end = its start).
+  /// The pauses so far (the one in progress with t_end = when it was noticed, until the streams are back).
   const std::vector<CueGap>& gaps() const noexcept { return gaps_; }
   /// Every label interval given so far.
   const std::vector<CueLabel>& labels() const noexcept { return all_labels_; }
