@@ -265,6 +265,15 @@ TEST(ConsoleToken, LoopbackHosts) {
     EXPECT_FALSE(is_loopback_host(h)) << h;
 }
 
+// The server's own start-up allocates on its thread (its pool of threads,
+// made once it listens), which the counter would see: one request answered
+// proves it is done.
+void wait_until_serving(const Console& console) {
+  httplib::Client c("127.0.0.1", console.port());
+  c.set_keep_alive(false);
+  ASSERT_TRUE(c.Get("/status"));
+}
+
 TEST(Console, PublishingACommandAllocatesNothingOnceWarm) {
   if (!MIDHMI_FULL_ALLOCATION_COUNT) GTEST_SKIP() << "allocations are not counted under AddressSanitizer";
   ConsoleOptions o = any_port();
@@ -273,6 +282,7 @@ TEST(Console, PublishingACommandAllocatesNothingOnceWarm) {
   const std::string line = command_line(1, 1.0);
   const float rms[8] = {};
   for (int i = 0; i < 32; ++i) console.publish_command(line);  // every slot has held a line
+  wait_until_serving(console);
   test::AllocationCounter counter;
   for (int i = 0; i < 1000; ++i) {
     console.publish_command(line);
@@ -324,6 +334,7 @@ TEST(ConsoleSink, SendingAllocatesNothingOnceWarm) {
   Console console(setup(), o);
   ConsoleSink sink(console, d);
   for (std::size_t i = 0; i < 128; ++i) sink.send(outs[i], d.class_names(), {});  // every slot has held a line
+  wait_until_serving(console);
   test::AllocationCounter counter;
   for (std::size_t i = 128; i < outs.size(); ++i) sink.send(outs[i], d.class_names(), {});
   EXPECT_EQ(counter.count(), 0);
