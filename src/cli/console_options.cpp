@@ -52,12 +52,10 @@ std::unique_ptr<online::Console> open_console(const Args& args, const std::strin
   }
   online::ConsoleOptions o;
   o.bind = *bind;
-  std::string host = o.bind.substr(0, o.bind.rfind(':'));
-  if (host.size() >= 2 && host.front() == '[') host = host.substr(1, host.size() - 2);
-  if (auto file = args.get_optional("console-token-file")) o.token = read_token_file(*file);
-  else if (!online::is_loopback_host(host)) o.token = key ? online::console_token_from_key(*key) : online::random_console_token();
   std::unique_ptr<online::Console> console;
   try {
+    if (auto file = args.get_optional("console-token-file")) o.token = read_token_file(*file);
+    else if (online::console_needs_token(o.bind)) o.token = key ? online::console_token_from_key(*key) : online::random_console_token();
     console = std::make_unique<online::Console>(std::move(setup), o);
   } catch (const ConfigError& e) {
     throw UsageError(std::string("--console: ") + e.what());

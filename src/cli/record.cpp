@@ -128,7 +128,7 @@ int run_record(int argc, char** argv) {
   if (args.has("emg-rate")) o.emg_rate_hz = args.get_double("emg-rate");
   if (o.emg_channels < 1 || o.emg_channels > 1024) throw UsageError("--emg-channels must be 1..1024");
   if (!(o.emg_rate_hz > 0 && o.emg_rate_hz <= 100000)) throw UsageError("--emg-rate must lie in (0, 100000] Hz");
-  o.emg_layout = args.get_optional("layout").value_or(o.emg_channels == 64 ? "4x16" : o.emg_channels == 8 ? "1x8" : "");
+  o.emg_layout = args.get_optional("layout").value_or(online::default_emg_layout(o.emg_channels));
   if (!o.emg_layout.empty()) {
     int rows = 0, columns = 0;
     char tail = 0;

@@ -106,6 +106,10 @@ struct LineRing {
 
 }  // namespace
 
+bool console_needs_token(const std::string& bind) { return !is_loopback_host(split_bind(bind).first); }
+
+std::string default_emg_layout(int channels) { return channels == 64 ? "4x16" : channels == 8 ? "1x8" : ""; }
+
 std::string console_token_from_key(const LinkKey& key) {
   // A subkey of its own (id 1, context "mdconsol"): the token opens the
   // page and says nothing of the key, whose other uses it cannot replace.
@@ -280,14 +284,13 @@ Console::Console(ConsoleSetup setup, ConsoleOptions options) {
   if (setup.classes.size() > 64) throw ConfigError("console: " + std::to_string(setup.classes.size()) + " gesture classes, the page shows at most 64");
   if (!(options.push_hz > 0 && options.push_hz <= 1000)) throw ConfigError("console: push_hz must be in (0, 1000]");
   auto [host, port] = split_bind(options.bind);
-  if (!is_loopback_host(host) && options.token.empty())
+  if (console_needs_token(options.bind) && options.token.empty())
     throw ConfigError("console address '" + options.bind +
                       "' is off the loopback: it needs a token (given, derived from the links' key, or made at random)");
   impl_ = std::make_unique<Impl>(std::move(setup), std::move(options));
   Impl& m = *impl_;
   m.host = host;
-  // The armband's grid and the MYO's ring, when the session does not say.
-  if (m.setup.layout.empty()) m.setup.layout = m.setup.emg_channels == 64 ? "4x16" : m.setup.emg_channels == 8 ? "1x8" : "";
+  if (m.setup.layout.empty()) m.setup.layout = default_emg_layout(m.setup.emg_channels);
   m.energy.assign(std::size_t(std::max(0, m.setup.emg_channels)), 0.0f);
   {
     nlohmann::ordered_json h = {{"mode", to_string(m.setup.mode)},

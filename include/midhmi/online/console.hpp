@@ -151,6 +151,12 @@ std::string console_token_from_key(const LinkKey& key);
 std::string random_console_token();
 /// 127.0.0.0/8, ::1, "localhost" or empty.
 bool is_loopback_host(std::string_view host) noexcept;
+/// Whether a console on `bind` (ConsoleOptions::bind) needs a token: off
+/// the loopback. ConfigError for an address that is not HOST:PORT.
+bool console_needs_token(const std::string& bind);
+/// The electrodes' grid of a session that names none: "4x16" for 64
+/// channels (the armband), "1x8" for 8 (the MYO), else "".
+std::string default_emg_layout(int channels);
 
 /// A session's commands to a console: each output as its JSON line, and
 /// the sEMG energy of each window the networks ran on.
