@@ -12,6 +12,7 @@ namespace {
 
 using namespace midhmi;
 namespace auth = midhmi::drivers::auth;
+constexpr std::uint64_t kTestSession = 0x1122334455667788;  // one session for every frame a test signs
 
 const LinkKey& key() {
   static const LinkKey k(std::vector<std::uint8_t>(32, 7));
@@ -23,7 +24,7 @@ const LinkKey& other_key() {
 }
 
 void BM_Sign(benchmark::State& state) {
-  auth::Signer s(key(), auth::links::emg, auth::Content::armband, 0);
+  auth::Signer s(key(), auth::links::emg, auth::Content::armband, kTestSession, auth::Counting::sequence, 0);
   const std::vector<std::uint8_t> payload(std::size_t(state.range(0)), 1);
   std::vector<std::uint8_t> frame;
   for (auto _ : state) {
@@ -35,7 +36,7 @@ void BM_Sign(benchmark::State& state) {
 
 // Verifies a stream of frames signed with `signer_key`: the receiver's cost per frame.
 void verify(benchmark::State& state, const LinkKey& signer_key) {
-  auth::Signer s(signer_key, auth::links::emg, auth::Content::armband, 0);
+  auth::Signer s(signer_key, auth::links::emg, auth::Content::armband, kTestSession, auth::Counting::sequence, 0);
   const std::vector<std::uint8_t> payload(std::size_t(state.range(0)), 1);
   std::vector<std::uint8_t> stream;
   constexpr int kFrames = 256;

@@ -22,6 +22,7 @@
 namespace fs = std::filesystem;
 using Bytes = std::vector<std::uint8_t>;
 using namespace midhmi;
+constexpr std::uint64_t kTestSession = 0x1122334455667788;  // one session for every frame a test signs
 using namespace midhmi::drivers;
 
 namespace {
@@ -149,7 +150,7 @@ void auth_seeds() {
   h.format = armband::SampleFormat::int16;
   const Bytes emg = armband::encode_frame(h, Bytes(8, 3));
   // Option byte: content - 1 in bits 0-1, window - 1 in bits 2-7; then 2 chunk-size bytes.
-  auth::Signer arm(k, auth::links::emg, auth::Content::armband, 1000);
+  auth::Signer arm(k, auth::links::emg, auth::Content::armband, kTestSession, auth::Counting::sequence, 1000);
   Bytes s{0x00, 7, 90};
   for (int i = 0; i < 3; ++i) add(s, arm.sign(emg));
   const Bytes replayed = arm.sign(emg);
@@ -160,26 +161,26 @@ void auth_seeds() {
   add(s, arm.sign(emg));
   seed("auth", "armband_stream", s);
   Bytes d{0x1C, 83, 83};  // window 8; chunks of 84 bytes: one frame per datagram
-  auth::Signer arm2(k, auth::links::emg, auth::Content::armband, 5);
+  auth::Signer arm2(k, auth::links::emg, auth::Content::armband, kTestSession, auth::Counting::sequence, 5);
   std::vector<Bytes> f;
   for (int i = 0; i < 4; ++i) f.push_back(arm2.sign(emg));
   for (int i : {0, 2, 1, 3, 1}) add(d, f[static_cast<std::size_t>(i)]);
   seed("auth", "armband_datagrams", d);
-  auth::Signer hand(k, auth::links::hand_imu, auth::Content::lpbus, 0), fore(k, auth::links::forearm_imu, auth::Content::lpbus, 0);
+  auth::Signer hand(k, auth::links::hand_imu, auth::Content::lpbus, kTestSession, auth::Counting::sequence, 0), fore(k, auth::links::forearm_imu, auth::Content::lpbus, kTestSession, auth::Counting::sequence, 0);
   Bytes l{0x02, 3, 50};
   add(l, hand.sign(lpbus::goto_command_mode()));
   add(l, fore.sign(lpbus::goto_stream_mode()));  // another link
   add(l, lpbus::goto_stream_mode());             // plain
   add(l, hand.sign(lpbus::set_stream_frequency(400)));
   seed("auth", "lpbus", l);
-  auth::Signer cmd(k, auth::links::commands, auth::Content::json_lines, 1);
+  auth::Signer cmd(k, auth::links::commands, auth::Content::json_lines, kTestSession, auth::Counting::sequence, 1);
   Bytes j{0x03, 20, 60};
   const std::string line = "{\"t\":1.5,\"window\":3,\"valid\":true}\n";
   add(j, cmd.sign(Bytes(line.begin(), line.end())));
   add(j, Bytes(line.begin(), line.end()));
   add(j, cmd.sign(Bytes(line.begin(), line.end())));
   seed("auth", "json_lines", j);
-  auth::Signer bridge(k, auth::links::myo_bridge, auth::Content::myo_bridge, 9);
+  auth::Signer bridge(k, auth::links::myo_bridge, auth::Content::myo_bridge, kTestSession, auth::Counting::sequence, 9);
   Bytes b{0x01, 63, 63};
   add(b, bridge.sign(myo::encode_bridge_frame(myo::BridgeKind::emg, 0, 0, Bytes(16, 1))));
   seed("auth", "myo_bridge", b);

@@ -4,6 +4,8 @@
 # per target. Usage:
 #   scripts/fuzz.sh [SECONDS]          all targets
 #   scripts/fuzz.sh SECONDS lpbus csv  some of them
+#   FUZZ_RUNS=10000000 scripts/fuzz.sh 0 lpbus   until 10 million executions
+#                                      (SECONDS 0: no time limit)
 # Environment: JOBS (build parallelism, default nproc), MIDHMI_FUZZ_BUILD
 # (build folder, default build-fuzz). Each target runs in libFuzzer's fork
 # mode, so a finding does not stop it: every input that crashed, leaked,
@@ -18,6 +20,12 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${MIDHMI_FUZZ_BUILD:-$root/build-fuzz}
 jobs=${JOBS:-$(nproc)}
 [[ "$seconds" =~ ^[0-9]+$ ]] || { echo "fuzz.sh: SECONDS must be a whole number, not '$seconds'" >&2; exit 2; }
+runs=${FUZZ_RUNS:-}
+[[ -z "$runs" || "$runs" =~ ^[0-9]+$ ]] || { echo "fuzz.sh: FUZZ_RUNS must be a whole number, not '$runs'" >&2; exit 2; }
+[[ "$seconds" -gt 0 || -n "$runs" ]] || { echo "fuzz.sh: SECONDS 0 (no time limit) needs FUZZ_RUNS" >&2; exit 2; }
+# libFuzzer's fork mode stops once a job ends past -runs executions.
+run_limit=()
+[[ -n "$runs" ]] && run_limit=(-runs="$runs")
 
 "$root/scripts/install-deps.sh" --fuzz
 
@@ -86,7 +94,7 @@ for t in "${targets[@]}"; do
   touch "$log.start"
   # Fork mode keeps fuzzing after a finding (each is saved) for the whole
   # time; -timeout bounds one input's time: a slower input is a finding too.
-  "$bin" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 -max_total_time="$seconds" -rss_limit_mb=2048 \
+  "$bin" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 -max_total_time="$seconds" "${run_limit[@]}" -rss_limit_mb=2048 \
     -timeout=10 -max_len="$(max_len "$t")" -artifact_prefix="$findings/" "${dirs[@]}" >"$log" 2>&1 || true
   # The last status line: "#275929: cov: 1554 ... oom/timeout/crash: 0/0/0 time: 15s ..."
   status_line=$(grep -E '^#[0-9]+: cov:' "$log" | tail -1 || true)

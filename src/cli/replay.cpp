@@ -32,8 +32,7 @@ struct Outgoing {
   long sent = 0, dropped = 0, bytes = 0;
   long link_lost_bytes = 0;  // bytes a link could not take after it had been up
   long connect_retries_bytes = 0;  // the sink's drop counter when the link first took a frame
-  std::unique_ptr<drivers::auth::Signer> signer;  // with a key: each frame goes in an authenticated one
-  std::vector<std::uint8_t> signed_frame;
+  std::size_t envelope = 0;  // bytes each frame gains on an authenticated link
 };
 
 // "tcp://h:p" and an offset: the same scheme and host, port p + offset.
@@ -60,8 +59,14 @@ double deliver(Outgoing& o, const std::vector<std::uint8_t>& bytes, double conne
     if (o.sink->dropped_bytes() == before) break;
     retried = true;
     if (o.delivered_once) return 0;  // the link broke later: the sink reconnects on a later write
-    if (std::chrono::duration<double>(Clock::now() - start).count() > connect_timeout_s)
-      throw Error(o.name + ": nobody took the stream at " + o.url + " within " + format_number(connect_timeout_s) + " s");
+    if (std::chrono::duration<double>(Clock::now() - start).count() > connect_timeout_s) {
+      const long refused = o.sink->link_counters().refused_greetings;
+      throw Error(o.name + ": nobody took the stream at " + o.url + " within " + format_number(connect_timeout_s) + " s" +
+                  (refused > 0 ? "; " + std::to_string(refused) +
+                                     " connection(s) sent no session challenge in time, or a wrong one: is the receiver a midhmi "
+                                     "with authenticated sessions, with a key for this link? (docs/protocols.md, \"Sessions\")"
+                               : ""));
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   if (!o.delivered_once) o.connect_retries_bytes = o.sink->dropped_bytes();
@@ -123,10 +128,13 @@ int run_replay(int argc, char** argv) {
     o.name = name;
     o.url = *url;
     o.frames = make();
-    o.sink = transport::open_sink(transport::Endpoint::parse(*url));
-    if (auto key = link_key(args, option))
-      o.signer = std::make_unique<drivers::auth::Signer>(*key, online::link_identity(name).link, online::link_identity(name).content,
-                                                         drivers::auth::clock_counter_start());
+    // With a key, each frame goes in an authenticated one of the link's session.
+    const transport::Endpoint e = transport::Endpoint::parse(*url);
+    if (auto key = link_key(args, option)) {
+      o.sink = online::open_signed_sink(e, *key, name);
+      o.envelope = drivers::auth::kOverhead;
+    }
+    else o.sink = transport::open_sink(e);
     out.push_back(std::move(o));
   };
   add("emg", emg_url, "emg", [&] {
@@ -169,12 +177,11 @@ int run_replay(int argc, char** argv) {
       ++next->dropped;
       if (drop_log) *drop_log << next->name << "," << f.index << "," << format_number(f.first_t) << "," << format_number(f.send_t) << "\n";
     } else {
-      if (next->signer) next->signer->sign(f.bytes, next->signed_frame);
-      const std::vector<std::uint8_t>& bytes = next->signer ? next->signed_frame : f.bytes;
+      const std::vector<std::uint8_t>& bytes = f.bytes;
       const double waited = deliver(*next, bytes, connect_timeout);
       wall_start += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(waited));  // pacing starts when linked
       if (f.index >= 0) ++next->sent;
-      next->bytes += long(bytes.size());
+      next->bytes += long(bytes.size() + next->envelope);
     }
     if (next->frames->done()) {  // close the link: over TCP the receiver sees the stream end
       next->link_lost_bytes = next->sink->dropped_bytes() - next->connect_retries_bytes;

@@ -96,9 +96,11 @@ int run_serve(int argc, char** argv) {
   if (!commands_url && !args.has("ros2")) throw UsageError("give --commands URL, --ros2, or both");
   // A commands client that reads slowly, or not at all, never holds up decoding: it misses commands (counted).
   std::unique_ptr<transport::ByteSink> sink;
-  if (commands_url) sink = transport::open_sink(transport::Endpoint::parse(*commands_url), transport::SinkOptions{.queue_bytes = 1 << 20});
   const std::optional<LinkKey> commands_key = link_key(args, "commands");
-  if (sink && commands_key) sink = std::make_unique<online::SigningSink>(std::move(sink), *commands_key, "commands");
+  transport::SinkOptions queue;
+  queue.queue_bytes = 1 << 20;
+  if (commands_url && commands_key) sink = online::open_signed_sink(transport::Endpoint::parse(*commands_url), *commands_key, "commands", queue);
+  else if (commands_url) sink = transport::open_sink(transport::Endpoint::parse(*commands_url), queue);
   std::optional<online::JsonLinesSink> commands;
   if (sink) session.add_sink(commands.emplace(*sink));
   // The ROS 2 sink is one sink among others: when it cannot start, the others run.

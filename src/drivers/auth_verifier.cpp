@@ -109,14 +109,27 @@ struct Verifier::Impl {
     }
   };
 
+  // The HMACs start under the pre-shared key itself, which no session uses:
+  // until a session is set, nothing verifies.
   Impl(const LinkKey& key, const VerifierOptions& o)
-      : options(o), hmac(key.bytes()), window(o.replay_window), plain(plain_counter(o.content)), sync(Framing{this}) {}
+      : options(o),
+        psk(key),
+        hmac(key.bytes()),
+        candidate(key.bytes()),
+        window(o.replay_window),
+        plain(plain_counter(o.content)),
+        sync(Framing{this}) {}
 
   // 0 for a header that cannot start a frame of this link's size limits.
   std::size_t frame_size(std::span<const std::uint8_t, kHeaderSize> header) noexcept {
     const Header h = read_header(header);
     if (h.version != kVersion) {
       ++stream_wrong_version;
+      if (h.version == kVersionWithoutSessions) {
+        // An older sender's frame: its payload is its own rejection, not plain frames.
+        ++without_sessions;
+        plain_quiet_until = std::max(plain_quiet_until, resolved + kHeaderSizeWithoutSessions + kTagSize + h.payload_size);
+      }
       return 0;
     }
     if (to_string(Content(h.content)).empty() || h.payload_size == 0 || h.payload_size > options.max_payload) {
@@ -137,27 +150,75 @@ struct Verifier::Impl {
   // they reject is rejected anyway (counted by what it claims).
   bool judge(std::span<const std::uint8_t> frame) noexcept {
     const Header h = read_header(frame.first<kHeaderSize>());
+    switch_session = false;
     if (h.link != options.link || h.content != static_cast<std::uint8_t>(options.content)) {
       ++wrong_link;
       return false;
     }
-    if (!window.fresh(h.counter)) {
+    const bool same = session != 0 && h.session == session;
+    if (!same) {
+      // Challenged: only the session sent to this connection. Announced: a
+      // newer session, counting above everything the link accepted.
+      if (options.sessions == VerifierOptions::Sessions::challenged || h.session == 0 || (any_accepted && h.counter <= highest_accepted)) {
+        ++wrong_session;
+        return false;
+      }
+    } else if (!window.fresh(h.counter)) {
       ++replayed;
       return false;
     }
-    if (!hmac.verify(frame.first(frame.size() - kTagSize), frame.last(kTagSize))) {
+    if (options.freshness_us > 0) {
+      const std::uint64_t now = options.clock_us ? options.clock_us() : wall_clock_us();
+      const std::uint64_t apart = h.counter > now ? h.counter - now : now - h.counter;
+      if (apart > options.freshness_us) {
+        ++stale;
+        return false;
+      }
+    }
+    const HmacSha256* mac = &hmac;
+    if (!same) {
+      try {
+        candidate.rekey(session_key(psk, h.session).bytes());
+      } catch (...) {  // libsodium failed to start: nothing verifies
+        ++bad_tag;
+        return false;
+      }
+      mac = &candidate;
+    }
+    if (!mac->verify(frame.first(frame.size() - kTagSize), frame.last(kTagSize))) {
       ++bad_tag;
       return false;
     }
+    switch_session = !same;
     return true;
   }
 
-  // A frame that passed judge(): its counter is now seen; on to the sink.
+  // A frame that passed judge(): a new announced session begins with it; its
+  // counter is now seen; on to the sink.
   void accept(std::span<const std::uint8_t> frame, Sink& sink) {
     const Header h = read_header(frame.first<kHeaderSize>());
+    if (switch_session) {
+      std::swap(hmac, candidate);
+      session = h.session;
+      window = AntiReplayWindow(options.replay_window);
+      switch_session = false;
+    }
     window.accept(h.counter);
+    highest_accepted = any_accepted ? std::max(highest_accepted, h.counter) : h.counter;
+    any_accepted = true;
     ++accepted;
     sink.on_payload(VerifiedFrame{h.counter, frame.subspan(kHeaderSize, h.payload_size)});
+  }
+
+  std::array<std::uint8_t, Challenge::kSize> begin(std::uint64_t id) {
+    if (options.sessions != VerifierOptions::Sessions::challenged)
+      throw ConfigError("authenticated framing: link " + std::to_string(options.link) + " takes the sender's sessions; it sends no challenge");
+    if (id == 0) throw ConfigError("authenticated framing: session id 0");
+    hmac.rekey(session_key(psk, id).bytes());
+    session = id;
+    window = AntiReplayWindow(options.replay_window);
+    any_accepted = false;
+    return Challenge{options.link, options.content, id}.encode();
   }
 
   // Bytes FrameSync skipped: outside a frame with a bad tag they may hold plain frames.
@@ -170,7 +231,13 @@ struct Verifier::Impl {
   }
 
   VerifierOptions options;
-  HmacSha256 hmac;
+  LinkKey psk;                // the link's pre-shared key, from which each session's key is derived
+  HmacSha256 hmac;            // under the present session's key
+  HmacSha256 candidate;       // under the key of a session a frame announces, until it verifies
+  std::uint64_t session = 0;  // the present session (0: none yet)
+  bool switch_session = false;  // the frame judge() passed begins a new announced session
+  bool any_accepted = false;    // since the link (challenged: the session) began
+  std::uint64_t highest_accepted = 0;
   AntiReplayWindow window;
   std::unique_ptr<PlainCounter> plain;
   FrameSync<Framing> sync;
@@ -179,7 +246,7 @@ struct Verifier::Impl {
   // Rejections of headers in a stream (FrameSync rejects the candidate) ...
   std::uint64_t stream_wrong_version = 0, stream_malformed_header = 0, stream_judged_rejected = 0;
   // ... of complete frames (stream and datagrams) ...
-  std::uint64_t accepted = 0, wrong_link = 0, replayed = 0, bad_tag = 0;
+  std::uint64_t accepted = 0, wrong_link = 0, replayed = 0, bad_tag = 0, wrong_session = 0, stale = 0, without_sessions = 0;
   // ... and of datagrams; the bytes of rejected datagrams.
   std::uint64_t datagram_wrong_version = 0, datagram_malformed = 0, skipped = 0;
 };
@@ -230,17 +297,18 @@ void Verifier::feed_datagram(std::span<const std::uint8_t> d, Sink& sink) {
     m.skipped += d.size();
     return;
   }
+  if (d.size() > 4 && d[4] != kVersion) {  // a version 1 datagram may be shorter than this version's header
+    ++m.datagram_wrong_version;
+    if (d[4] == kVersionWithoutSessions) ++m.without_sessions;
+    m.skipped += d.size();
+    return;
+  }
   if (d.size() < kHeaderSize) {
     ++m.datagram_malformed;
     m.skipped += d.size();
     return;
   }
   const Header h = read_header(d.first<kHeaderSize>());
-  if (h.version != kVersion) {
-    ++m.datagram_wrong_version;
-    m.skipped += d.size();
-    return;
-  }
   if (to_string(Content(h.content)).empty() || h.payload_size == 0 || h.payload_size > m.options.max_payload ||
       d.size() != kOverhead + h.payload_size) {
     ++m.datagram_malformed;
@@ -264,12 +332,19 @@ VerifierCounters Verifier::counters() const noexcept {
   c.bad_tag = m.bad_tag;
   c.replayed = m.replayed;
   c.wrong_link = m.wrong_link;
+  c.wrong_session = m.wrong_session;
+  c.stale = m.stale;
+  c.without_sessions = m.without_sessions;
   c.wrong_version = m.stream_wrong_version + m.datagram_wrong_version;
   c.malformed = m.stream_malformed_header + cut_off + m.datagram_malformed;
   c.unauthenticated = m.plain->frames();
   c.bytes_skipped = s.bytes_skipped + m.skipped;
   return c;
 }
+
+std::array<std::uint8_t, Challenge::kSize> Verifier::begin_session() { return impl_->begin(new_session_id()); }
+std::array<std::uint8_t, Challenge::kSize> Verifier::begin_session(std::uint64_t session) { return impl_->begin(session); }
+std::uint64_t Verifier::session() const noexcept { return impl_->session; }
 
 std::size_t Verifier::buffered() const noexcept { return impl_->sync.buffered(); }
 const VerifierOptions& Verifier::options() const noexcept { return impl_->options; }

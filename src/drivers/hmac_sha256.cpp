@@ -18,6 +18,11 @@ HmacSha256::HmacSha256(std::span<const std::uint8_t> key) : state_(std::make_uni
   crypto_auth_hmacsha256_init(&state_->keyed, key.data(), key.size());
 }
 
+void HmacSha256::rekey(std::span<const std::uint8_t> key) noexcept {
+  sodium_memzero(&state_->keyed, sizeof state_->keyed);
+  crypto_auth_hmacsha256_init(&state_->keyed, key.data(), key.size());
+}
+
 HmacSha256::~HmacSha256() {
   if (state_) sodium_memzero(&state_->keyed, sizeof state_->keyed);
 }

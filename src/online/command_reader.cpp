@@ -7,7 +7,17 @@ namespace midhmi::online {
 
 CommandReader::CommandReader(const std::string& url, std::optional<LinkKey> key)
     : url_(url), source_(transport::open_source(transport::Endpoint::parse(url))), buffer_(1 << 14) {
-  if (key) verifier_ = std::make_unique<drivers::auth::Verifier>(make_verifier(*key, "commands", source_->datagrams()));
+  if (key) verifier_ = std::make_unique<drivers::auth::Verifier>(make_verifier(*key, "commands", carrier_of(transport::Endpoint::parse(url))));
+}
+
+// A new TCP connection with a key: its session's challenge goes to serve
+// first, and serve sends this connection nothing before it.
+void CommandReader::greet() {
+  if (!verifier_ || verifier_->options().sessions != drivers::auth::VerifierOptions::Sessions::challenged) return;
+  if (!source_->connected() || source_->reconnects() == greeted_connection_) return;
+  greeted_connection_ = source_->reconnects();
+  pending_.clear();
+  source_->reply(verifier_->begin_session());
 }
 
 CommandReader::~CommandReader() = default;
@@ -15,7 +25,9 @@ CommandReader::CommandReader(CommandReader&&) noexcept = default;
 CommandReader& CommandReader::operator=(CommandReader&&) noexcept = default;
 
 bool CommandReader::read(std::chrono::milliseconds timeout, const std::function<void(std::string_view)>& line) {
+  greet();
   const std::size_t n = source_->read(buffer_, timeout);
+  greet();  // a connection the read made
   const std::span<const std::uint8_t> bytes(buffer_.data(), n);
   const auto take = [&](const drivers::auth::VerifiedFrame& f) {
     pending_.append(reinterpret_cast<const char*>(f.payload.data()), f.payload.size());
@@ -32,6 +44,7 @@ bool CommandReader::read(std::chrono::milliseconds timeout, const std::function<
   if (was_connected_ && !source_->connected()) {  // a new connection starts at a frame boundary
     if (verifier_ && !source_->datagrams()) verifier_->finish(take);
     pending_.clear();
+    greeted_connection_ = -1;
   }
   was_connected_ = source_->connected();
   return !source_->finished();

@@ -53,7 +53,9 @@ StreamReader::StreamReader(StreamRole role, const std::string& url, const Reader
       parsers_(std::make_unique<Parsers>(config)),
       staged_(config.queue_samples, SampleRow(row_width(role, config.emg_channels))),
       incoming_(config.queue_samples, SampleRow(row_width(role, config.emg_channels))) {
-  if (config.key) verifier_ = std::make_unique<drivers::auth::Verifier>(make_verifier(*config.key, role_name(role), source_->datagrams()));
+  if (config.key)
+    verifier_ = std::make_unique<drivers::auth::Verifier>(
+        make_verifier(*config.key, role_name(role), carrier_of(transport::Endpoint::parse(url)), config.freshness_s));
 }
 
 StreamReader::~StreamReader() { stop(); }
@@ -271,6 +273,14 @@ void StreamReader::drop_if_nothing_verifies(std::size_t received, std::size_t us
   unverified_ = kVerified;  // judged: once per connection
 }
 
+// A new connection of a TCP link with a key: a new session, whose challenge
+// goes to the sender first; nothing from an earlier session verifies in it.
+void StreamReader::begin_session() {
+  if (!verifier_ || verifier_->options().sessions != drivers::auth::VerifierOptions::Sessions::challenged) return;
+  const auto challenge = verifier_->begin_session();
+  if (!source_->reply(challenge)) note("could not send the session challenge to the new connection");
+}
+
 void StreamReader::run() {
   std::vector<std::uint8_t> buffer(1 << 16);
   bool was_connected = false;
@@ -279,12 +289,24 @@ void StreamReader::run() {
     const double arrival = inbox_.now();
     const bool connected = source_->connected(), finished = source_->finished();
     std::size_t used = 0;  // bytes that reached the parsers: on a link with a key, those that verified
-    if (connected && !was_connected) unverified_ = 0, link_carried_ = false;
+    if (connected && (!was_connected || source_->reconnects() != connection_)) {
+      unverified_ = 0, link_carried_ = false;
+      connection_ = source_->reconnects();
+      begin_session();
+    }
     if (n > 0) {
       bytes_ += long(n);
       used = parse(buffer.data(), n, arrival);
     }
     link_carried_ = link_carried_ || used > 0;
+    if (verifier_ && !said_without_sessions_ && verifier_->counters().without_sessions > 0) {
+      said_without_sessions_ = true;
+      std::lock_guard lock(inbox_.mutex);
+      inbox_.messages.push_back(std::string(role_name(role_)) + " (" + url_ +
+                                "): the sender sends authenticated frames of version 1, without sessions: it must answer the receiver's "
+                                "challenge and sign in its session (version 2; docs/protocols.md, \"Sessions\"). Update the device's "
+                                "firmware or bridge, or the midhmi that sends; its frames are refused");
+    }
     drop_if_nothing_verifies(n, used);
     const bool closed = (was_connected && !connected) || finished;
     // Only the end of a link that carried the device's data ends the stream:

@@ -207,7 +207,7 @@ std::unique_ptr<ByteSource> open_source(const Endpoint& e) {
 std::unique_ptr<ByteSink> open_sink(const Endpoint& e, const SinkOptions& options) {
   switch (e.kind) {
     case Endpoint::Kind::tcp:
-    case Endpoint::Kind::tcp_listen: return detail::make_tcp_sink(e, e.queue.value_or(options.queue_bytes));
+    case Endpoint::Kind::tcp_listen: return detail::make_tcp_sink(e, options, e.queue.value_or(options.queue_bytes));
     case Endpoint::Kind::udp: return std::make_unique<UdpSink>(e);
     case Endpoint::Kind::file: return std::make_unique<FileSink>(e);
     case Endpoint::Kind::serial: break;

@@ -5,6 +5,7 @@
 #include <poll.h>
 #include <sys/socket.h>
 
+#include <cerrno>
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -79,6 +80,8 @@ class TcpClientSource final : public ByteSource {
     ++counters_.closed_by_request;
   }
   LinkCounters link_counters() const noexcept override { return counters_; }
+  bool can_reply() const noexcept override { return conn_.connected(); }
+  bool reply(std::span<const std::uint8_t> bytes) override { return conn_.connected() && send_all(conn_.fd(), bytes); }
 
  private:
   Endpoint e_;
@@ -135,6 +138,8 @@ class TcpListenSource final : public ByteSource {
     ++counters_.closed_by_request;
   }
   LinkCounters link_counters() const noexcept override { return counters_; }
+  bool can_reply() const noexcept override { return bool(client_); }
+  bool reply(std::span<const std::uint8_t> bytes) override { return client_ && send_all(client_.get(), bytes); }
 
  private:
   void accept_waiting() {
@@ -166,10 +171,47 @@ class TcpListenSource final : public ByteSource {
   LinkCounters counters_;
 };
 
+// A sink connection's session (SinkOptions::sessions): its peer's greeting
+// as it comes in, then the framing of every message for it.
+struct Greeting {
+  enum class State { ready, waiting, refused };
+  std::unique_ptr<ConnectionSession> session;  // null: the endpoint has no sessions
+  std::vector<std::uint8_t> bytes;             // of the greeting, so far
+  Clock::time_point since{};                   // when the connection began
+  bool done = false;
+
+  explicit Greeting(const SinkOptions& o) : session(o.sessions ? o.sessions() : nullptr), since(Clock::now()), done(!session) {}
+
+  // Reads what the peer sent of its greeting, waiting up to `wait`; refused
+  // when the peer closed, sent a greeting the session refuses, or took longer than `timeout`.
+  State poll(int fd, milliseconds wait, milliseconds timeout) {
+    if (done) return State::ready;
+    const std::size_t need = session->greeting_size();
+    const auto deadline = std::min(Clock::now() + wait, since + timeout);
+    for (;;) {
+      if (readable(fd, until(deadline, wait))) {
+        std::uint8_t buffer[256];
+        const ssize_t n = ::recv(fd, buffer, std::min(sizeof buffer, need - bytes.size()), MSG_DONTWAIT);
+        if (n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) return State::refused;
+        if (n > 0) bytes.insert(bytes.end(), buffer, buffer + n);
+        if (bytes.size() == need) {
+          if (!session->accept_greeting(bytes).empty()) return State::refused;
+          done = true;
+          return State::ready;
+        }
+      }
+      if (Clock::now() >= since + timeout) return State::refused;
+      if (Clock::now() >= deadline) return State::waiting;
+    }
+  }
+  std::span<const std::uint8_t> frame(std::span<const std::uint8_t> message) { return session ? session->frame(message) : message; }
+};
+
 // One client's connection and what waits for it.
 struct Client {
   Fd fd;
   OutgoingQueue queue;
+  Greeting greeting;
 };
 
 // Sends one message to a client: whole or not at all. False when the connection failed.
@@ -190,18 +232,35 @@ bool deliver(int fd, OutgoingQueue& queue, std::size_t queue_limit, std::span<co
 
 class TcpClientSink final : public ByteSink {
  public:
-  TcpClientSink(const Endpoint& e, std::size_t queue)
-      : e_(e), queue_(queue), conn_(e, kSendTimeout, queue > 0), pending_(queue) {}
+  TcpClientSink(const Endpoint& e, const SinkOptions& o, std::size_t queue)
+      : e_(e), options_(o), queue_(queue), conn_(e, kSendTimeout, queue > 0), pending_(queue), greeting_(SinkOptions{}) {}
 
   void write(std::span<const std::uint8_t> b) override {
-    // A sink that must not wait does not wait for a connection either.
+    // A sink that must not wait does not wait for a connection, or a greeting, either.
+    const milliseconds wait = queue_ > 0 ? milliseconds(0) : milliseconds(1000);
     const bool had = conn_.connected();
-    if (conn_.ensure(queue_ > 0 ? milliseconds(0) : milliseconds(1000)) && !had) pending_.clear();
+    if (conn_.ensure(wait) && !had) {
+      pending_.clear();
+      greeting_ = Greeting(options_);
+    }
+    if (conn_.connected()) {
+      const Greeting::State g = greeting_.poll(conn_.fd(), wait, options_.greeting_timeout);
+      if (g == Greeting::State::refused) {
+        conn_.drop();
+        ++counters_.refused_greetings;
+      }
+      if (g != Greeting::State::ready) {
+        dropped_ += long(b.size());
+        ++dropped_messages_;
+        return;
+      }
+    }
     if (!conn_.connected()) {
       dropped_ += long(b.size());
       ++dropped_messages_;
       return;
     }
+    b = greeting_.frame(b);
     if (!deliver(conn_.fd(), pending_, queue_, b, dropped_, dropped_messages_)) {
       conn_.drop();
       pending_.clear();
@@ -220,20 +279,24 @@ class TcpClientSink final : public ByteSink {
     pending_.clear();
     return false;
   }
+  LinkCounters link_counters() const noexcept override { return counters_; }
 
  private:
   Endpoint e_;
+  SinkOptions options_;
   std::size_t queue_;
   TcpConnector conn_;
   OutgoingQueue pending_;  // what waits for the present connection
+  Greeting greeting_;      // of the present connection
   long dropped_ = 0, dropped_messages_ = 0;
+  LinkCounters counters_;
 };
 
 // Sends every message to each connected client (up to `clients` of them);
 // new clients are accepted on each write.
 class TcpListenSink final : public ByteSink {
  public:
-  TcpListenSink(const Endpoint& e, std::size_t queue) : e_(e), queue_(queue), listener_(tcp_listen(e)) {}
+  TcpListenSink(const Endpoint& e, const SinkOptions& o, std::size_t queue) : e_(e), options_(o), queue_(queue), listener_(tcp_listen(e)) {}
 
   void write(std::span<const std::uint8_t> b) override {
     std::uint32_t peer = 0;
@@ -245,15 +308,29 @@ class TcpListenSink final : public ByteSink {
       } else {
         tune_tcp(c.get(), kSendTimeout);
         if (queue_ > 0) bound_send_buffer(c.get());
-        clients_.push_back(Client{std::move(c), OutgoingQueue(queue_)});
+        clients_.push_back(Client{std::move(c), OutgoingQueue(queue_), Greeting(options_)});
       }
     }
-    if (clients_.empty()) {
+    // Clients still greeting are sent nothing (and miss nothing: their session has not begun).
+    for (std::size_t i = 0; i < clients_.size();) {
+      const Greeting::State g = clients_[i].greeting.poll(clients_[i].fd.get(), milliseconds(0), options_.greeting_timeout);
+      if (g == Greeting::State::refused) {
+        clients_.erase(clients_.begin() + std::ptrdiff_t(i));
+        ++counters_.refused_greetings;
+      } else {
+        ++i;
+      }
+    }
+    if (std::none_of(clients_.begin(), clients_.end(), [](const Client& c) { return c.greeting.done; })) {
       dropped_ += long(b.size());
       ++dropped_messages_;
     }
     for (std::size_t i = 0; i < clients_.size();) {
-      if (deliver(clients_[i].fd.get(), clients_[i].queue, queue_, b, dropped_, dropped_messages_)) {
+      if (!clients_[i].greeting.done) {
+        ++i;
+        continue;
+      }
+      if (deliver(clients_[i].fd.get(), clients_[i].queue, queue_, clients_[i].greeting.frame(b), dropped_, dropped_messages_)) {
         ++i;
       } else {  // gone: this client missed the message
         clients_.erase(clients_.begin() + std::ptrdiff_t(i));
@@ -281,6 +358,7 @@ class TcpListenSink final : public ByteSink {
 
  private:
   Endpoint e_;
+  SinkOptions options_;
   std::size_t queue_;
   Fd listener_;
   std::vector<Client> clients_;
@@ -295,9 +373,9 @@ std::unique_ptr<ByteSource> make_tcp_source(const Endpoint& e) {
   return std::make_unique<TcpClientSource>(e);
 }
 
-std::unique_ptr<ByteSink> make_tcp_sink(const Endpoint& e, std::size_t queue) {
-  if (e.kind == Endpoint::Kind::tcp_listen) return std::make_unique<TcpListenSink>(e, queue);
-  return std::make_unique<TcpClientSink>(e, queue);
+std::unique_ptr<ByteSink> make_tcp_sink(const Endpoint& e, const SinkOptions& options, std::size_t queue) {
+  if (e.kind == Endpoint::Kind::tcp_listen) return std::make_unique<TcpListenSink>(e, options, queue);
+  return std::make_unique<TcpClientSink>(e, options, queue);
 }
 
 }  // namespace midhmi::transport::detail

@@ -8,7 +8,7 @@
 namespace midhmi::transport::detail {
 
 std::unique_ptr<ByteSource> make_tcp_source(const Endpoint& e);
-/// `queue`: SinkOptions::queue_bytes (0: wait for the client).
-std::unique_ptr<ByteSink> make_tcp_sink(const Endpoint& e, std::size_t queue);
+/// `queue`: the bytes held per slow client, the URL's or options.queue_bytes (0: wait for the client).
+std::unique_ptr<ByteSink> make_tcp_sink(const Endpoint& e, const SinkOptions& options, std::size_t queue);
 
 }  // namespace midhmi::transport::detail

@@ -33,6 +33,7 @@ double field(const std::string& text, const std::string& key) { return summary_f
 io::CsvTable decode(const std::filesystem::path& recording, const TempDir& dir) { return decode_with_small_model(recording, dir); }
 namespace auth = drivers::auth;
 using Bytes = std::vector<std::uint8_t>;
+constexpr std::uint64_t kTestSession = 0x1122334455667788;  // one session for every frame a test signs
 
 LinkKey new_key(const std::filesystem::path& p) {
   write_key_file(p, LinkKey::generate());
@@ -196,7 +197,7 @@ TEST_F(AuthLoopback, ForgedReplayedSplicedAndStrippedFramesChangeNoCommand) {
     for (std::size_t i = 0; i < frames.size(); ++i) {
       append(out, frames[i]);
       if (i % 25 != 24 || i + 1 == frames.size()) continue;
-      auth::Signer forger(*other_, link, content, counter_of(frames[i]) + 1);
+      auth::Signer forger(*other_, link, content, kTestSession, auth::Counting::sequence, counter_of(frames[i]) + 1);
       append(out, forger.sign(forge_payload(payload_of(frames[i]))));
       ++a.forged;
       append(out, frames[i - 10]);
@@ -305,7 +306,7 @@ class Injector {
   Injector(int serve_port, const LinkKey& forger_key, std::uint32_t link, auth::Content content, const Bytes& forged_payload,
            int per_frame)
       : listener_(::socket(AF_INET, SOCK_STREAM, 0)) {
-    auth::Signer forger(forger_key, link, content, auth::clock_counter_start() + 1'000'000'000);
+    auth::Signer forger(forger_key, link, content, kTestSession, auth::Counting::sequence, auth::clock_counter_start() + 1'000'000'000);
     for (int k = 0; k < per_frame; ++k) append(batch_, forger.sign(forged_payload));
     per_frame_ = per_frame;
     port_ = bind_loopback(listener_);
@@ -416,7 +417,7 @@ TEST_F(AuthLoopback, AConnectionWithNothingThatVerifiesGivesWayToTheDevice) {
   ASSERT_GE(intruder, 0);
   std::atomic<long> forged{0};
   std::thread flood([&] {
-    auth::Signer forger(*other_, auth::links::emg, auth::Content::armband, 1);
+    auth::Signer forger(*other_, auth::links::emg, auth::Content::armband, kTestSession, auth::Counting::sequence, 1);
     drivers::armband::Header h;
     h.samples = 8;
     h.channels = 8;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <numeric>
+#include <set>
 #include <string>
 
 #include "midhmi/core/error.hpp"
@@ -22,6 +23,7 @@ namespace {
 using test::append;
 using test::Bytes;
 using test::hex;
+constexpr std::uint64_t kTestSession = 0x1122334455667788;  // one session for every frame a test signs
 
 Bytes text(const std::string& s) { return Bytes(s.begin(), s.end()); }
 
@@ -69,27 +71,69 @@ TEST(HmacSha256, VerifiesTruncatedTagsAndReusesItsKeyedState) {
 // --------------------------------------------------------------- encoder
 
 // Test vectors of docs/protocols.md ("Test vectors"), computed with
-// Python's hmac module, not with this code.
+// Python's hashlib (BLAKE2b with salt and personalisation, as libsodium's
+// crypto_kdf_derive_from_key) and hmac modules, not with this code.
 TEST(AuthFrame, TestVectors) {
-  Signer commands(key_0_to_31(), links::commands, Content::json_lines, 1);
+  const LinkKey session = session_key(key_0_to_31(), kTestSession);
+  EXPECT_EQ(Bytes(session.bytes().begin(), session.bytes().end()),
+            hex("64 2f 67 ea 7d cc e3 96 11 f7 b2 ed 4e 22 33 b4 68 c1 a6 40 ea dd ea b6 95 09 16 9e c9 57 2b 1b"));
+  Signer commands(key_0_to_31(), links::commands, Content::json_lines, kTestSession, Counting::sequence, 1);
   EXPECT_EQ(commands.sign(text("{\"t\":0}\n")),
-            hex("4D 48 41 55 01 04 08 00 10 00 00 00 01 00 00 00 00 00 00 00 7B 22 74 22 3A 30 7D 0A "
-                "40 5F AE 00 13 F0 3A 77 09 55 60 52 E7 EF 3A BA"));
+            hex("4D 48 41 55 02 04 08 00 10 00 00 00 88 77 66 55 44 33 22 11 01 00 00 00 00 00 00 00 7B 22 74 22 3A 30 7D 0A "
+                "15 45 F3 70 35 AC EF CC D2 E8 9B 10 51 77 92 D7"));
   EXPECT_EQ(commands.next_counter(), 2u);
-  Signer hand(key_0_to_31(), links::hand_imu, Content::lpbus, 0x0102030405060708);
+  Signer hand(key_0_to_31(), links::hand_imu, Content::lpbus, kTestSession, Counting::sequence, 0x0102030405060708);
   EXPECT_EQ(hand.sign(lpbus::goto_command_mode()),
-            hex("4D 48 41 55 01 03 0B 00 02 00 00 00 08 07 06 05 04 03 02 01 3A 01 00 06 00 00 00 07 00 0D 0A "
-                "50 2A AF 32 84 BB 44 41 A8 E3 B9 09 14 33 0A B8"));
+            hex("4D 48 41 55 02 03 0B 00 02 00 00 00 88 77 66 55 44 33 22 11 08 07 06 05 04 03 02 01 3A 01 00 06 00 00 00 07 00 0D 0A "
+                "24 15 8C 59 9B 07 A3 B5 3E 50 5A 29 AF 2D DA D4"));
+  const auto challenge = Challenge{links::emg, Content::armband, kTestSession}.encode();
+  EXPECT_EQ(Bytes(challenge.begin(), challenge.end()), hex("4D 48 53 43 02 01 00 00 01 00 00 00 88 77 66 55 44 33 22 11"));
+}
+
+TEST(AuthFrame, SessionKeysDifferPerSessionAndSessionIdsAreRandom) {
+  const LinkKey a = session_key(key_0_to_31(), 1), b = session_key(key_0_to_31(), 2), c = session_key(other_key(), 1);
+  EXPECT_NE(Bytes(a.bytes().begin(), a.bytes().end()), Bytes(b.bytes().begin(), b.bytes().end()));
+  EXPECT_NE(Bytes(a.bytes().begin(), a.bytes().end()), Bytes(c.bytes().begin(), c.bytes().end()));
+  std::set<std::uint64_t> ids;
+  for (int k = 0; k < 1000; ++k) ids.insert(new_session_id());
+  EXPECT_EQ(ids.size(), 1000u);
+  EXPECT_EQ(ids.count(0), 0u);
+}
+
+TEST(AuthFrame, AChallengeDecodesOrNamesTheByteThatIsWrong) {
+  const auto good = Challenge{links::hand_imu, Content::lpbus, 77}.encode();
+  const Challenge c = Challenge::decode(good);
+  EXPECT_EQ(c.link, links::hand_imu);
+  EXPECT_EQ(c.content, Content::lpbus);
+  EXPECT_EQ(c.session, 77u);
+  const auto refused = [&](std::size_t at, std::uint8_t value, const std::string& says) {
+    Bytes b(good.begin(), good.end());
+    b[at] = value;
+    try {
+      Challenge::decode(b);
+      ADD_FAILURE() << "byte " << at << " = " << int(value) << " was taken";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("byte " + std::to_string(at) + ": " + says), std::string::npos) << e.what();
+    }
+  };
+  refused(0, 'X', "not the magic");
+  refused(4, 1, "version 1");
+  refused(5, 9, "unknown content 9");
+  refused(7, 1, "a reserved byte");
+  Bytes zero(good.begin(), good.end());
+  std::fill(zero.begin() + 12, zero.end(), 0);
+  EXPECT_THROW(Challenge::decode(zero), InputError);
+  EXPECT_THROW(Challenge::decode(Bytes(good.begin(), good.end() - 1)), InputError);
 }
 
 TEST(AuthFrame, SignerRefusesWhatCannotBeFramed) {
-  Signer s(key_0_to_31(), 1, Content::armband, 0);
+  Signer s(key_0_to_31(), 1, Content::armband, kTestSession, Counting::sequence, 0);
   EXPECT_THROW(s.sign(Bytes{}), ConfigError);
   EXPECT_THROW(s.sign(Bytes(65536, 1)), ConfigError);
   EXPECT_EQ(s.sign(Bytes(65535, 1)).size(), 65535 + kOverhead);
-  Signer last(key_0_to_31(), 1, Content::armband, ~std::uint64_t{0});
+  Signer last(key_0_to_31(), 1, Content::armband, kTestSession, Counting::sequence, ~std::uint64_t{0});
   EXPECT_THROW(last.sign(Bytes{1}), ConfigError);
-  EXPECT_THROW(Signer(key_0_to_31(), 1, Content(9), 0), ConfigError);
+  EXPECT_THROW(Signer(key_0_to_31(), 1, Content(9), kTestSession, Counting::sequence, 0), ConfigError);
 }
 
 // --------------------------------------------------------------- verifier
@@ -143,7 +187,7 @@ Received stream(const Bytes& s, Verifier& v, VerifierCounters* byte_by_byte = nu
 }
 
 TEST(AuthVerifier, AcceptsSignedFramesAndResynchronisesAfterGarbage) {
-  Signer signer(key_0_to_31(), links::emg, Content::armband, 1000);
+  Signer signer(key_0_to_31(), links::emg, Content::armband, kTestSession, Counting::sequence, 1000);
   std::mt19937 rng(4);
   Bytes s = test::junk(rng, 57);
   std::vector<Bytes> sent;
@@ -151,7 +195,7 @@ TEST(AuthVerifier, AcceptsSignedFramesAndResynchronisesAfterGarbage) {
     sent.push_back(armband_frame(k));
     append(s, signer.sign(sent.back()));
     if (k == 1) append(s, text("MHA"));                       // a partial magic
-    if (k == 2) append(s, hex("4D 48 41 55 01 01 FF 00 01 00 00 00 D0 07 00 00 00 00 00 00"));  // a false start announcing 255 bytes...
+    if (k == 2) append(s, hex("4D 48 41 55 02 01 FF 00 01 00 00 00 88 77 66 55 44 33 22 11 D0 07 00 00 00 00 00 00"));  // a false start announcing 255 bytes...
     if (k == 3) append(s, test::junk(rng, 300, {0x4D}));      // ...that garbage completes
     if (k == 4) s.push_back(0x4D);                            // a stray first magic byte
   }
@@ -170,14 +214,14 @@ TEST(AuthVerifier, AcceptsSignedFramesAndResynchronisesAfterGarbage) {
 }
 
 TEST(AuthVerifier, AFrameWithAnotherKeyOrAChangedByteIsABadTag) {
-  Signer good(key_0_to_31(), links::emg, Content::armband, 0), forger(other_key(), links::emg, Content::armband, 0);
+  Signer good(key_0_to_31(), links::emg, Content::armband, kTestSession, Counting::sequence, 0), forger(other_key(), links::emg, Content::armband, kTestSession, Counting::sequence, 0);
   Bytes s;
   append(s, forger.sign(armband_frame(0)));
   Bytes changed = good.sign(armband_frame(1));
   changed[kHeaderSize + 10] ^= 0x01;  // a sample value
   append(s, changed);
   Bytes counter_changed = good.sign(armband_frame(2));
-  counter_changed[12] ^= 0x01;  // the counter is covered too
+  counter_changed[20] ^= 0x01;  // the counter is covered too
   append(s, counter_changed);
   Bytes tag_changed = good.sign(armband_frame(3));
   tag_changed.back() ^= 0x80;
@@ -197,7 +241,7 @@ TEST(AuthVerifier, AFrameWithAnotherKeyOrAChangedByteIsABadTag) {
 }
 
 TEST(AuthVerifier, ReplayedFramesAreRejectedAlsoOnANewConnection) {
-  Signer signer(key_0_to_31(), links::emg, Content::armband, 50);
+  Signer signer(key_0_to_31(), links::emg, Content::armband, kTestSession, Counting::sequence, 50);
   std::vector<Bytes> frames;
   for (std::uint32_t k = 0; k < 4; ++k) frames.push_back(signer.sign(armband_frame(k)));
   Bytes s;
@@ -220,8 +264,8 @@ TEST(AuthVerifier, ReplayedFramesAreRejectedAlsoOnANewConnection) {
 }
 
 TEST(AuthVerifier, FramesOfAnotherLinkAreRejectedEvenWithTheSameKey) {
-  Signer forearm(key_0_to_31(), links::forearm_imu, Content::lpbus, 0), hand(key_0_to_31(), links::hand_imu, Content::lpbus, 0);
-  Signer hand_as_armband(key_0_to_31(), links::hand_imu, Content::armband, 0);
+  Signer forearm(key_0_to_31(), links::forearm_imu, Content::lpbus, kTestSession, Counting::sequence, 0), hand(key_0_to_31(), links::hand_imu, Content::lpbus, kTestSession, Counting::sequence, 0);
+  Signer hand_as_armband(key_0_to_31(), links::hand_imu, Content::armband, kTestSession, Counting::sequence, 0);
   Bytes s;
   append(s, hand.sign(lpbus::goto_stream_mode()));
   append(s, forearm.sign(lpbus::goto_stream_mode()));  // spliced in from the forearm link
@@ -238,13 +282,13 @@ TEST(AuthVerifier, FramesOfAnotherLinkAreRejectedEvenWithTheSameKey) {
 }
 
 TEST(AuthVerifier, WrongVersionsAndImpossibleHeadersAreCountedApart) {
-  Signer signer(key_0_to_31(), links::emg, Content::armband, 0);
-  Bytes s = hex("4D 48 41 55 02 01 04 00");  // version 2
-  append(s, Bytes(12, 0));                  // the rest of a 20-byte header
-  append(s, hex("4D 48 41 55 01 01 00 00"));  // no payload
-  append(s, Bytes(12, 0));
-  append(s, hex("4D 48 41 55 01 07 04 00"));  // content 7
-  append(s, Bytes(12, 0));
+  Signer signer(key_0_to_31(), links::emg, Content::armband, kTestSession, Counting::sequence, 0);
+  Bytes s = hex("4D 48 41 55 03 01 04 00");  // version 3
+  append(s, Bytes(20, 0));                  // the rest of a 28-byte header
+  append(s, hex("4D 48 41 55 02 01 00 00"));  // no payload
+  append(s, Bytes(20, 0));
+  append(s, hex("4D 48 41 55 02 07 04 00"));  // content 7
+  append(s, Bytes(20, 0));
   append(s, signer.sign(armband_frame(1)));
   const Bytes last = signer.sign(armband_frame(2));
   append(s, test::prefix(last, last.size() - 1));  // cut off by the end of the stream
@@ -296,7 +340,7 @@ TEST(AuthVerifier, PlainFramesNeverGetThroughAndAreCountedAsUnauthenticated) {
 }
 
 TEST(AuthVerifier, DatagramsCarryOneFrameAndMayArriveOutOfOrderWithinTheWindow) {
-  Signer signer(key_0_to_31(), links::emg, Content::armband, 100);
+  Signer signer(key_0_to_31(), links::emg, Content::armband, kTestSession, Counting::sequence, 100);
   std::vector<Bytes> f;
   for (std::uint32_t k = 0; k < 80; ++k) f.push_back(signer.sign(armband_frame(k)));  // counters 100..179
   Verifier v(key_0_to_31(), emg_link(8));
@@ -342,6 +386,114 @@ TEST(AuthVerifier, RefusesImpossibleOptions) {
   EXPECT_THROW(Verifier(key_0_to_31(), emg_link(65)), ConfigError);
   EXPECT_THROW(Verifier(key_0_to_31(), VerifierOptions{.content = Content(0)}), ConfigError);
   EXPECT_THROW(Verifier(key_0_to_31(), VerifierOptions{.max_payload = 65536}), ConfigError);
+}
+
+// --------------------------------------------------------------- sessions
+
+std::vector<Bytes> signed_frames(Signer& s, std::uint32_t first, std::uint32_t count) {
+  std::vector<Bytes> out;
+  for (std::uint32_t k = first; k < first + count; ++k) out.push_back(s.sign(armband_frame(k)));
+  return out;
+}
+
+TEST(AuthSession, AChallengedLinkTakesOnlyTheSessionItSent) {
+  const VerifierOptions o{.link = links::emg, .content = Content::armband, .sessions = VerifierOptions::Sessions::challenged};
+  Verifier v(key_0_to_31(), o);
+  Signer first(key_0_to_31(), links::emg, Content::armband, 1001, Counting::sequence);
+  const std::vector<Bytes> capture = signed_frames(first, 0, 3);
+  Received r;
+  v.feed(capture[0], r.sink());  // before any challenge: no session
+  EXPECT_EQ(v.counters().wrong_session, 1u);
+  const auto challenge = v.begin_session(1001);
+  EXPECT_EQ(Challenge::decode(challenge).session, 1001u);
+  for (const Bytes& f : capture) v.feed(f, r.sink());
+  v.finish(r.sink());
+  EXPECT_EQ(r.payloads.size(), 3u);
+  // The next connection has a session of its own: the first one's frames, replayed, give nothing.
+  const std::uint64_t second = Challenge::decode(v.begin_session()).session;
+  EXPECT_NE(second, 1001u);
+  EXPECT_EQ(v.session(), second);
+  Received replayed;
+  for (const Bytes& f : capture) v.feed(f, replayed.sink());
+  v.finish(replayed.sink());
+  EXPECT_TRUE(replayed.payloads.empty());
+  EXPECT_EQ(v.counters().wrong_session, 4u);
+  EXPECT_EQ(v.counters().replayed, 0u);  // counted as what they are: another session's
+  // The genuine sender of the new session counts from 0 again.
+  Signer now(key_0_to_31(), links::emg, Content::armband, second, Counting::sequence);
+  for (const Bytes& f : signed_frames(now, 0, 2)) v.feed(f, replayed.sink());
+  EXPECT_EQ(replayed.counters, (std::vector<std::uint64_t>{0, 1}));
+  // A forger who knows the session id but not the key: a bad tag.
+  Signer forger(other_key(), links::emg, Content::armband, second, Counting::sequence, 5);
+  v.feed(forger.sign(armband_frame(9)), replayed.sink());
+  EXPECT_EQ(v.counters().bad_tag, 1u);
+  EXPECT_THROW(Verifier(key_0_to_31(), emg_link()).begin_session(), ConfigError);  // announced links send no challenge
+}
+
+TEST(AuthSession, AnAnnouncedLinkTakesANewerSessionAndRefusesAnEarlierOnesFrames) {
+  Verifier v(key_0_to_31(), emg_link());
+  Signer a(key_0_to_31(), links::emg, Content::armband, 0xA, Counting::sequence, 100);
+  Signer b(key_0_to_31(), links::emg, Content::armband, 0xB, Counting::sequence, 500);
+  const std::vector<Bytes> fa = signed_frames(a, 0, 3), fb = signed_frames(b, 3, 3);
+  Received r;
+  for (const Bytes& f : fa) v.feed(f, r.sink());
+  for (const Bytes& f : fb) v.feed(f, r.sink());  // a restarted sender: counting above session A
+  EXPECT_EQ(r.counters, (std::vector<std::uint64_t>{100, 101, 102, 500, 501, 502}));
+  EXPECT_EQ(v.session(), 0xBu);
+  v.feed(fa[2], r.sink());  // a frame of session A in session B
+  Signer a_later(key_0_to_31(), links::emg, Content::armband, 0xA, Counting::sequence, 400);
+  v.feed(a_later.sign(armband_frame(9)), r.sink());  // A again, but below B's counters
+  v.finish(r.sink());
+  EXPECT_EQ(r.payloads.size(), 6u);
+  EXPECT_EQ(v.counters().wrong_session, 2u);
+  // A forged new session (counting above, without the key) does not take the link.
+  Signer forger(other_key(), links::emg, Content::armband, 0xC, Counting::sequence, 10'000);
+  v.feed(forger.sign(armband_frame(10)), r.sink());
+  EXPECT_EQ(v.counters().bad_tag, 1u);
+  EXPECT_EQ(v.session(), 0xBu);
+  v.feed(b.sign(armband_frame(11)), r.sink());
+  EXPECT_EQ(r.counters.back(), 503u);
+}
+
+std::uint64_t g_now_us = 0;
+std::uint64_t test_clock() { return g_now_us; }
+
+TEST(AuthSession, DatagramsOutsideTheFreshnessBoundAreStale) {
+  g_now_us = wall_clock_us();
+  const VerifierOptions o{.link = links::emg, .content = Content::armband, .replay_window = 64, .freshness_us = 2'000'000, .clock_us = test_clock};
+  Verifier v(key_0_to_31(), o);
+  Signer s(key_0_to_31(), links::emg, Content::armband, 7, Counting::sequence, g_now_us - 1'500'000);
+  Received r;
+  v.feed_datagram(s.sign(armband_frame(0)), r.sink());  // 1.5 s old: fresh
+  g_now_us += 10'000'000;                               // serve's clock moves on 10 s: the sender's counters are old now
+  v.feed_datagram(s.sign(armband_frame(1)), r.sink());
+  Signer ahead(key_0_to_31(), links::emg, Content::armband, 8, Counting::sequence, g_now_us + 3'000'000);
+  v.feed_datagram(ahead.sign(armband_frame(2)), r.sink());  // 3 s ahead
+  Signer live(key_0_to_31(), links::emg, Content::armband, 9, Counting::wall_clock_us, g_now_us);
+  v.feed_datagram(live.sign(armband_frame(3)), r.sink());
+  EXPECT_EQ(r.payloads.size(), 2u);
+  EXPECT_EQ(v.counters().stale, 2u);
+  EXPECT_EQ(v.session(), 9u);
+}
+
+TEST(AuthSession, FramesOfVersion1AreCountedAsASenderWithoutSessions) {
+  // A version 1 frame of the test vectors: a sender from before sessions.
+  const Bytes v1 = hex("4D 48 41 55 01 04 08 00 10 00 00 00 01 00 00 00 00 00 00 00 7B 22 74 22 3A 30 7D 0A "
+                       "40 5F AE 00 13 F0 3A 77 09 55 60 52 E7 EF 3A BA");
+  const VerifierOptions o{.link = links::commands, .content = Content::json_lines};
+  Verifier v(key_0_to_31(), o);
+  Bytes s = v1;
+  append(s, v1);
+  VerifierCounters bytewise;
+  EXPECT_TRUE(stream(s, v, &bytewise, o).payloads.empty());
+  EXPECT_EQ(v.counters().wrong_version, 2u);
+  EXPECT_EQ(v.counters().without_sessions, 2u);
+  EXPECT_EQ(v.counters().unauthenticated, 0u);  // the JSON line inside is that frame's rejection
+  EXPECT_EQ(v.counters(), bytewise);
+  Verifier d(key_0_to_31(), VerifierOptions{.link = links::commands, .content = Content::json_lines, .replay_window = 64});
+  Received r;
+  d.feed_datagram(v1, r.sink());
+  EXPECT_EQ(d.counters().without_sessions, 1u);
 }
 
 // --------------------------------------------------------------- window

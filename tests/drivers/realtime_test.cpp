@@ -16,6 +16,7 @@ namespace {
 
 using test::append;
 using test::Bytes;
+constexpr std::uint64_t kTestSession = 0x1122334455667788;  // one session for every frame a test signs
 
 TEST(Realtime, LpbusParserAllocatesNothingPerFrame) {
   const auto config = lpbus::Config::make({lpbus::Field::gyro, lpbus::Field::acc, lpbus::Field::quaternion}, 400, true);
@@ -85,7 +86,7 @@ TEST(Realtime, ArmbandDecoderAllocatesNothingAfterAStreamsFirstFrame) {
 
 TEST(Realtime, AuthVerifierAllocatesNothingPerFrame) {
   const LinkKey key(Bytes(32, 7));
-  auth::Signer signer(key, auth::links::emg, auth::Content::armband, 1);
+  auth::Signer signer(key, auth::links::emg, auth::Content::armband, kTestSession, auth::Counting::sequence, 1);
   armband::Header h;
   h.samples = 8;
   h.channels = 64;

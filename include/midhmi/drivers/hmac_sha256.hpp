@@ -26,6 +26,10 @@ class HmacSha256 {
   /// Moves the keyed state; the moved-from object may only be destroyed or assigned.
   HmacSha256& operator=(HmacSha256&&) noexcept;
 
+  /// Another key, in the state this object holds: no allocation (a
+  /// receiver that meets a new session re-keys in place).
+  void rekey(std::span<const std::uint8_t> key) noexcept;
+
   /// The HMAC of `message`.
   Tag mac(std::span<const std::uint8_t> message) const noexcept;
   /// True when `tag` (1..32 bytes) equals the first tag.size() bytes of

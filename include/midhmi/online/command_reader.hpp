@@ -42,9 +42,11 @@ class CommandReader {
   const std::string& url() const noexcept { return url_; }
 
  private:
+  void greet();
   std::string url_;
   std::unique_ptr<transport::ByteSource> source_;
   std::unique_ptr<drivers::auth::Verifier> verifier_;
+  long greeted_connection_ = -1;  // the source's reconnects() when this connection's challenge went out
   std::vector<std::uint8_t> buffer_;
   std::string pending_;
   bool was_connected_ = false;

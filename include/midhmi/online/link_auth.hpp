@@ -12,6 +12,7 @@
 #include "midhmi/drivers/auth_frame.hpp"
 #include "midhmi/drivers/auth_verifier.hpp"
 #include "midhmi/transport/byte_stream.hpp"
+#include "midhmi/transport/endpoint.hpp"
 
 namespace midhmi::online {
 
@@ -27,9 +28,36 @@ struct LinkIdentity {
 /// The identity of stream name `stream`; ConfigError for an unknown name.
 LinkIdentity link_identity(const std::string& stream);
 
-/// A verifier for a stream's link; a datagram link accepts counters
-/// reordered by up to 64 frames, a byte stream none.
-drivers::auth::Verifier make_verifier(const LinkKey& key, const std::string& stream, bool datagrams);
+/// How a link carries its frames, which decides how its session is set
+/// (docs/protocols.md, "Sessions").
+enum class Carrier : std::uint8_t {
+  connection,  ///< TCP: the receiver sends each connection a challenge with a fresh session
+  datagrams,   ///< UDP: the sender announces its session; frames are held to the freshness bound
+  recording,   ///< a file (or a serial line): the sender announces its session; no freshness bound
+};
+/// The carrier of an endpoint: tcp and tcp-listen are connections, udp datagrams, the rest recordings.
+Carrier carrier_of(const transport::Endpoint& endpoint);
+
+/// Seconds by which an announced session's frame (UDP) may lie from the
+/// receiver's clock, either way, before it is stale: the sender's and the
+/// receiver's clocks must agree better than this, less the link's delay.
+inline constexpr double kDefaultFreshnessS = 2.0;
+
+/// A verifier for a stream's link: challenged for a connection, announced
+/// otherwise (datagrams: with `freshness_s`, reordered by up to 64 frames;
+/// a byte stream: none reordered). ConfigError for an unknown stream or a
+/// freshness that is not positive and finite.
+drivers::auth::Verifier make_verifier(const LinkKey& key, const std::string& stream, Carrier carrier,
+                                      double freshness_s = kDefaultFreshnessS);
+
+/// A sink whose every message goes in an authenticated frame of stream
+/// `stream`'s link: over TCP in the session each connection's receiver
+/// chose (its challenge comes first; until then the connection is sent
+/// nothing), otherwise in a session this sink announces (a random id,
+/// counting in wall-clock microseconds). midhmi::Error as open_sink;
+/// ConfigError for an unknown stream.
+std::unique_ptr<transport::ByteSink> open_signed_sink(const transport::Endpoint& endpoint, const LinkKey& key, const std::string& stream,
+                                                      transport::SinkOptions options = {});
 
 /// What a session says once at its start when some links take frames
 /// without a key: `plain_inputs` names the input streams without one,
@@ -37,9 +65,10 @@ drivers::auth::Verifier make_verifier(const LinkKey& key, const std::string& str
 /// link is authenticated.
 std::string unauthenticated_links_warning(const std::vector<std::string>& plain_inputs, bool commands_unsigned);
 
-/// Puts each message in one authenticated frame of its link, with counters
-/// starting at the wall clock in microseconds (clock_counter_start), so that
-/// a restarted sender never repeats one.
+/// Puts each message in one authenticated frame of its link, in a session
+/// it announces: a random session id, counting in wall-clock microseconds
+/// (for sinks that cannot hear their receiver: UDP, files; open_signed_sink
+/// chooses).
 class SigningSink final : public transport::ByteSink {
  public:
   /// Signs what is written with `key` for stream `stream` (ConfigError for an unknown name) and writes to `inner`.

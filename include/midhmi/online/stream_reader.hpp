@@ -67,6 +67,9 @@ struct ReaderConfig {
   std::size_t reorder_window = 1;       ///< armband frames held back to undo reordering
   std::size_t queue_samples = 8192;     ///< samples each of the reader's two rings holds
   std::optional<LinkKey> key;           ///< the link's key: then only frames that verify reach the parsers
+  /// With a key, over UDP: seconds a frame's counter may lie from this
+  /// host's clock (docs/protocols.md, "Sessions").
+  double freshness_s = 2.0;
 };
 
 /// What a stream reader saw on its link, since it started.
@@ -137,6 +140,7 @@ class StreamReader {
   std::size_t parse(const std::uint8_t* data, std::size_t n, double arrival);  // the bytes that reached the parsers
   void parse_plain(const std::uint8_t* data, std::size_t n, double arrival);
   void finish_parsers(double arrival);
+  void begin_session();
   void drop_if_nothing_verifies(std::size_t received, std::size_t used);
   void on_emg_frame(const drivers::armband::FrameView& v, double arrival);
   void emit_emg(std::uint64_t device_ns, const float* values, bool concealed, double arrival);
@@ -167,6 +171,8 @@ class StreamReader {
   std::size_t unverified_ = 0;  // bytes of this connection before its first frame that verified; kVerified after it
   bool link_carried_ = false;   // this connection brought bytes that reached the parsers
   bool warned_ = false;
+  bool said_without_sessions_ = false;  // the sender speaks envelopes without sessions: said once
+  long connection_ = -1;  // the source's reconnects() when the present connection began
   ReaderCounters snapshot() const noexcept;
 };
 

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -26,6 +27,9 @@ struct LinkCounters {
   long refused_connections = 0;  ///< connections beyond the ones served and kept waiting
   long idle_closed = 0;          ///< connections closed after `idle` seconds of silence
   long closed_by_request = 0;    ///< connections closed by close_connection()
+  /// Sink connections closed because the peer's greeting did not come in
+  /// time or was refused (ConnectionSession)
+  long refused_greetings = 0;
 };
 
 /// Where bytes come from: a TCP client or listener, a UDP socket, a serial port or a file.
@@ -48,6 +52,31 @@ class ByteSource {
   /// client reconnects later. No effect on other kinds.
   virtual void close_connection() {}
   virtual LinkCounters link_counters() const noexcept { return {}; }  ///< what the endpoint refused or closed so far
+  /// Whether reply() can reach the present peer's side: a TCP connection.
+  virtual bool can_reply() const noexcept { return false; }
+  /// Sends `bytes` back to the present peer (a receiver's session challenge);
+  /// false when there is no connection to send on, or it failed.
+  virtual bool reply(std::span<const std::uint8_t> bytes) {
+    (void)bytes;
+    return false;
+  }
+};
+
+/// The framing of one connection of a TCP sink whose peer speaks first: a
+/// receiver that sends a greeting (a session challenge, docs/protocols.md
+/// "Sessions") before it takes anything. Until the greeting has come and
+/// been accepted, the connection is sent nothing; each message is then
+/// framed for that connection alone.
+class ConnectionSession {
+ public:
+  virtual ~ConnectionSession() = default;
+  /// Bytes of the peer's greeting.
+  virtual std::size_t greeting_size() const noexcept = 0;
+  /// The peer's greeting: "" when it is accepted, otherwise why not (the
+  /// connection is closed and counted in refused_greetings).
+  virtual std::string accept_greeting(std::span<const std::uint8_t> greeting) = 0;
+  /// `message` as it goes to this connection; valid until the next call.
+  virtual std::span<const std::uint8_t> frame(std::span<const std::uint8_t> message) = 0;
 };
 
 /// Where bytes go: a TCP client or listener (one or more clients), a UDP socket, a serial port or a file.
@@ -80,6 +109,11 @@ struct SinkOptions {
   /// fit are dropped. 0: write() waits until the client took the bytes (the
   /// sender is slowed to the receiver's pace). The URL's `queue=` wins.
   std::size_t queue_bytes = 0;
+  /// TCP: a session for each connection, whose peer must greet first (see
+  /// ConnectionSession); empty: connections are sent the bytes as written.
+  std::function<std::unique_ptr<ConnectionSession>()> sessions;
+  /// How long a connection may take to greet before it is closed (and counted).
+  std::chrono::milliseconds greeting_timeout{5000};
 };
 
 /// midhmi::Error naming the endpoint when it cannot be opened (a TCP
