@@ -5,7 +5,8 @@ include(GoogleTest)
 # dirs, serve fed by replay). The paths are compiled into one file, so that
 # the other sources' compile lines do not depend on where the tree is.
 add_library(midhmi_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_paths.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/support/cli_loopback.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/headless_browser.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/cli_loopback.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/headless_browser.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/fault_relay.cpp)
 target_include_directories(midhmi_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(midhmi_test_support PUBLIC midhmi::midhmi GTest::gtest)
 target_compile_definitions(midhmi_test_support PRIVATE

@@ -243,15 +243,16 @@ class TcpClientSink final : public ByteSink {
       pending_.clear();
       greeting_ = Greeting(options_);
     }
-    if (conn_.connected()) {
+    if (conn_.connected() && !greeting_.done) {
       const Greeting::State g = greeting_.poll(conn_.fd(), wait, options_.greeting_timeout);
       if (g == Greeting::State::refused) {
         conn_.drop();
         ++counters_.refused_greetings;
-      }
-      if (g != Greeting::State::ready) {
-        dropped_ += long(b.size());
-        ++dropped_messages_;
+        drop_early();
+      } else if (g == Greeting::State::waiting) {
+        hold_early(b);  // the receiver is there and about to say its session: what comes meanwhile waits for it
+        return;
+      } else if (!send_early()) {
         return;
       }
     }
@@ -282,12 +283,53 @@ class TcpClientSink final : public ByteSink {
   LinkCounters link_counters() const noexcept override { return counters_; }
 
  private:
+  // Messages written while a connection's greeting is on its way wait, up to
+  // the queue's bytes, and go out framed once the session is known; what
+  // does not fit is dropped and counted (a sink without a queue waited for
+  // the greeting already: it drops, and its writer may try again).
+  void hold_early(std::span<const std::uint8_t> b) {
+    if (early_.size() + b.size() > queue_) {
+      dropped_ += long(b.size());
+      ++dropped_messages_;
+      return;
+    }
+    early_.insert(early_.end(), b.begin(), b.end());
+    early_sizes_.push_back(b.size());
+  }
+  void drop_early() {
+    dropped_ += long(early_.size());
+    dropped_messages_ += long(early_sizes_.size());
+    early_.clear();
+    early_sizes_.clear();
+  }
+  // False when the connection failed on the way.
+  bool send_early() {
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < early_sizes_.size(); ++k) {
+      const auto m = greeting_.frame(std::span(early_).subspan(at, early_sizes_[k]));
+      at += early_sizes_[k];
+      if (!deliver(conn_.fd(), pending_, queue_, m, dropped_, dropped_messages_)) {
+        conn_.drop();
+        pending_.clear();
+        early_.erase(early_.begin(), early_.begin() + std::ptrdiff_t(at));
+        early_sizes_.erase(early_sizes_.begin(), early_sizes_.begin() + std::ptrdiff_t(k + 1));
+        drop_early();
+        return false;
+      }
+    }
+    early_.clear();
+    early_sizes_.clear();
+    return true;
+  }
+
   Endpoint e_;
   SinkOptions options_;
   std::size_t queue_;
   TcpConnector conn_;
   OutgoingQueue pending_;  // what waits for the present connection
   Greeting greeting_;      // of the present connection
+  std::vector<std::uint8_t> early_;        // messages waiting for the greeting, back to back
+  std::vector<std::size_t> early_sizes_;   // their sizes
   long dropped_ = 0, dropped_messages_ = 0;
   LinkCounters counters_;
 };

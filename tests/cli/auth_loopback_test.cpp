@@ -155,7 +155,7 @@ TEST_F(AuthLoopback, SignedLinksGiveTheCommandsDecodeComputes) {
   EXPECT_EQ(field(run.serve_err, "hand_authenticated"), 1201);  // the GET_CONFIG reply and 1200 samples
   EXPECT_EQ(field(run.serve_err, "forearm_authenticated"), 1201);
   for (const char* s : {"emg", "hand", "forearm"})
-    for (const char* r : {"bad_tag", "replayed", "wrong_link", "wrong_version", "malformed", "unauthenticated"})
+    for (const char* r : {"bad_tag", "replayed", "wrong_link", "wrong_version", "malformed", "unauthenticated", "wrong_session", "stale"})
       EXPECT_EQ(field(run.serve_err, std::string(s) + "_" + r), 0) << s << " " << r;
   EXPECT_EQ(run.serve_err.find("authentication is off"), std::string::npos) << run.serve_err;
 }
@@ -305,9 +305,7 @@ class Injector {
  public:
   Injector(int serve_port, const LinkKey& forger_key, std::uint32_t link, auth::Content content, const Bytes& forged_payload,
            int per_frame)
-      : listener_(::socket(AF_INET, SOCK_STREAM, 0)) {
-    auth::Signer forger(forger_key, link, content, kTestSession, auth::Counting::sequence, auth::clock_counter_start() + 1'000'000'000);
-    for (int k = 0; k < per_frame; ++k) append(batch_, forger.sign(forged_payload));
+      : listener_(::socket(AF_INET, SOCK_STREAM, 0)), forger_key_(forger_key), link_(link), content_(content), payload_(forged_payload) {
     per_frame_ = per_frame;
     port_ = bind_loopback(listener_);
     EXPECT_GT(port_, 0);
@@ -331,6 +329,17 @@ class Injector {
     if (::poll(&p, 1, 60000) <= 0) return;
     const int in = ::accept(listener_, nullptr, nullptr);
     const int out = connect_loopback(serve_port, 1000);
+    // serve's challenge goes on to replay; the forger, on the path, reads
+    // the session from it and signs in it (without the key).
+    std::uint8_t challenge[auth::Challenge::kSize];
+    for (std::size_t got = 0; out >= 0 && got < sizeof challenge;) {
+      const ssize_t n = ::recv(out, challenge + got, sizeof challenge - got, 0);
+      if (n <= 0) break;
+      got += std::size_t(n);
+    }
+    ::send(in, challenge, sizeof challenge, MSG_NOSIGNAL);
+    auth::Signer forger(forger_key_, link_, content_, auth::Challenge::decode(challenge).session, auth::Counting::sequence, 1'000'000'000);
+    for (int k = 0; k < per_frame_; ++k) append(batch_, forger.sign(payload_));
     Bytes pending;
     std::uint8_t buf[65536];
     const auto send_all = [&](std::span<const std::uint8_t> b) {
@@ -358,6 +367,10 @@ class Injector {
   }
 
   int listener_, port_ = 0, per_frame_ = 0;
+  const LinkKey& forger_key_;
+  std::uint32_t link_;
+  auth::Content content_;
+  Bytes payload_;
   Bytes batch_;
   long forged_ = 0;
   std::thread thread_;
@@ -440,7 +453,9 @@ TEST_F(AuthLoopback, AConnectionWithNothingThatVerifiesGivesWayToTheDevice) {
   ASSERT_EQ(replay.exit_code, 0) << replay.err;
   ASSERT_EQ(exit, 0) << err;
   EXPECT_EQ(field(err, "emg_closed_unverified"), 1) << err;
-  EXPECT_GT(field(err, "emg_bad_tag"), 90);  // two 16 KiB frames' worth of 332-byte forgeries, at least
+  // Two 16 KiB frames' worth of 340-byte forgeries, at least; the intruder
+  // never read its challenge, so they are of another session.
+  EXPECT_GT(field(err, "emg_wrong_session"), 90);
   EXPECT_NE(err.find("closed a connection that sent"), std::string::npos) << err;
   EXPECT_EQ(field(err, "emg_authenticated"), 750);
   expect_decodes(collector.lines(key_), err);
@@ -456,10 +471,13 @@ TEST_F(AuthLoopback, ACommandsClientThatNeverReadsHoldsUpNothing) {
                                  "device", "--merge-wait", "5", "--quiet", "--key", key_path_.string()},
                                 dir / "serve.err");
   const ChildGuard guard{serve};
-  const int stalled = connect_loopback(pc, 500, 4096);  // connects and never reads
+  const int stalled = connect_loopback(pc, 500, 4096);  // connects, begins its session and never reads
   const int reader = connect_loopback(pc, 500);
   ASSERT_GE(stalled, 0) << test::read_file(dir / "serve.err");
   ASSERT_GE(reader, 0);
+  const std::uint64_t session = auth::new_session_id();
+  send_commands_challenge(stalled, auth::new_session_id());
+  send_commands_challenge(reader, session);
   std::string received;
   std::thread read([&] {
     char buf[65536];
@@ -482,7 +500,7 @@ TEST_F(AuthLoopback, ACommandsClientThatNeverReadsHoldsUpNothing) {
   RecordProperty("commands_dropped", std::to_string(long(field(err, "commands_dropped"))));
   EXPECT_GT(field(err, "commands_dropped"), 100);  // what the stalled client missed: most of the 749
   auth::VerifierCounters verified;
-  expect_decodes(commands_in(received, key_, &verified), err);  // the reading client missed nothing
+  expect_decodes(commands_in(received, key_, &verified, session), err);  // the reading client missed nothing
   EXPECT_EQ(verified.rejected(), 0u);
 }
 

@@ -60,11 +60,15 @@ std::vector<int> free_ports(int n) {
   return ports;
 }
 
-std::vector<nlohmann::json> commands_in(const std::string& bytes, const LinkKey* key, drivers::auth::VerifierCounters* counters) {
+std::vector<nlohmann::json> commands_in(const std::string& bytes, const LinkKey* key, drivers::auth::VerifierCounters* counters,
+                                        std::uint64_t session) {
   namespace auth = drivers::auth;
   std::string text;
   if (key) {
-    auth::Verifier v(*key, auth::VerifierOptions{.link = auth::links::commands, .content = auth::Content::json_lines});
+    using S = auth::VerifierOptions::Sessions;
+    auth::Verifier v(*key, auth::VerifierOptions{.link = auth::links::commands, .content = auth::Content::json_lines,
+                                                 .sessions = session ? S::challenged : S::announced});
+    if (session) v.begin_session(session);
     const auto add = [&](const auth::VerifiedFrame& f) { text.append(reinterpret_cast<const char*>(f.payload.data()), f.payload.size()); };
     v.feed(std::span(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()), add);
     v.finish(add);
@@ -78,7 +82,13 @@ std::vector<nlohmann::json> commands_in(const std::string& bytes, const LinkKey*
   return out;
 }
 
-Collector::Collector() : listener_(::socket(AF_INET, SOCK_STREAM, 0)) {
+void send_commands_challenge(int fd, std::uint64_t session) {
+  namespace auth = drivers::auth;
+  const auto c = auth::Challenge{auth::links::commands, auth::Content::json_lines, session}.encode();
+  EXPECT_EQ(::send(fd, c.data(), c.size(), MSG_NOSIGNAL), ssize_t(c.size()));
+}
+
+Collector::Collector() : listener_(::socket(AF_INET, SOCK_STREAM, 0)), session_(drivers::auth::new_session_id()) {
   port_ = bind_loopback(listener_);
   EXPECT_GT(port_, 0);
   EXPECT_EQ(::listen(listener_, 1), 0);
@@ -86,6 +96,7 @@ Collector::Collector() : listener_(::socket(AF_INET, SOCK_STREAM, 0)) {
     pollfd p{listener_, POLLIN, 0};
     if (::poll(&p, 1, 60000) <= 0) return;
     const int c = ::accept(listener_, nullptr, nullptr);
+    send_commands_challenge(c, session_);
     char buf[65536];
     for (ssize_t n; (n = ::recv(c, buf, sizeof buf, 0)) > 0;) text_.append(buf, std::size_t(n));
     ::close(c);
@@ -100,7 +111,7 @@ Collector::~Collector() {
 
 std::vector<nlohmann::json> Collector::lines(const LinkKey* key, drivers::auth::VerifierCounters* rejected) {
   thread_.join();
-  return commands_in(text_, key, rejected);
+  return commands_in(text_, key, rejected, session_);
 }
 
 ChildGuard::~ChildGuard() {

@@ -34,10 +34,17 @@ std::vector<int> free_ports(int n);
 
 /// The JSON lines of serve's commands; with a key, the payloads of the
 /// authenticated frames that verify (as a robot-side client reads them).
+/// `session`: the session the receiver's challenge named (a TCP client of
+/// serve's commands); 0: the session the sender announced (a file).
 std::vector<nlohmann::json> commands_in(const std::string& bytes, const LinkKey* key = nullptr,
-                                        drivers::auth::VerifierCounters* counters = nullptr);
+                                        drivers::auth::VerifierCounters* counters = nullptr, std::uint64_t session = 0);
+/// Sends the challenge of session `session` for serve's commands link on
+/// socket `fd`, as a commands client with a key does on connecting.
+void send_commands_challenge(int fd, std::uint64_t session);
 
-/// The commands' receiver: listens before serve starts, reads until serve closes.
+/// The commands' receiver: listens before serve starts, sends serve the
+/// challenge of its session (which serve ignores without a key), reads
+/// until serve closes.
 class Collector {
  public:
   Collector();
@@ -51,6 +58,7 @@ class Collector {
 
  private:
   int listener_, port_ = 0;
+  std::uint64_t session_;
   std::thread thread_;
   std::string text_;
 };
