@@ -49,6 +49,8 @@ int run_serve(int argc, char** argv) {
       .option("duration", "SECONDS", "stop after this long (0: no limit)", "0")
       .option("max-windows", "N", "stop after this many window commands (0: no limit)", "0")
       .option("idle-exit", "SECONDS", "stop when every stream has been silent this long (for UDP, which has no end; 0: never)", "0")
+      .option("freshness", "SECONDS",
+              "with a key, over UDP: how far a frame's counter (its sender's clock) may lie from this machine's clock", "2")
       .flag("quiet", "no status line every second");
   add_console_options(args, "also serve the operator's console: a live page of the decoding, and GET /status");
   add_key_options(args, {"emg", "hand-imu", "forearm-imu", "commands"});
@@ -91,6 +93,7 @@ int run_serve(int argc, char** argv) {
   online::Session session(d, so);
   online::ReaderConfig rc = session.reader_config();
   rc.max_gap_s = options.max_gap_s;
+  rc.freshness_s = args.get_double("freshness");
   rc.lpbus_config = drivers::lpbus::Config::parse(args.get("lpbus-config"));
   const auto commands_url = args.get_optional("commands");
   if (!commands_url && !args.has("ros2")) throw UsageError("give --commands URL, --ros2, or both");
