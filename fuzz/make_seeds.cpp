@@ -151,7 +151,8 @@ void auth_seeds() {
   const Bytes emg = armband::encode_frame(h, Bytes(8, 3));
   // Option byte: content - 1 in bits 0-1, window - 1 in bits 2-7; then 2 chunk-size bytes.
   auth::Signer arm(k, auth::links::emg, auth::Content::armband, kTestSession, auth::Counting::sequence, 1000);
-  Bytes s{0x00, 7, 90};
+  // Session byte: bit 0 challenged (in kTestSession), bit 1 a freshness bound; then the options byte.
+  Bytes s{0x00, 0x00, 7, 90};
   for (int i = 0; i < 3; ++i) add(s, arm.sign(emg));
   const Bytes replayed = arm.sign(emg);
   add(s, replayed);
@@ -160,30 +161,44 @@ void auth_seeds() {
   add(s, {0x4D, 0x48, 0x41, 0x55, 1, 1, 40, 0});  // a false start
   add(s, arm.sign(emg));
   seed("auth", "armband_stream", s);
-  Bytes d{0x1C, 83, 83};  // window 8; chunks of 84 bytes: one frame per datagram
+  Bytes d{0x02, 0x1C, 91, 91};  // fresh; window 8; chunks of 92 bytes: one frame per datagram
   auth::Signer arm2(k, auth::links::emg, auth::Content::armband, kTestSession, auth::Counting::sequence, 5);
   std::vector<Bytes> f;
   for (int i = 0; i < 4; ++i) f.push_back(arm2.sign(emg));
   for (int i : {0, 2, 1, 3, 1}) add(d, f[static_cast<std::size_t>(i)]);
   seed("auth", "armband_datagrams", d);
   auth::Signer hand(k, auth::links::hand_imu, auth::Content::lpbus, kTestSession, auth::Counting::sequence, 0), fore(k, auth::links::forearm_imu, auth::Content::lpbus, kTestSession, auth::Counting::sequence, 0);
-  Bytes l{0x02, 3, 50};
+  Bytes l{0x01, 0x02, 3, 50};  // challenged
   add(l, hand.sign(lpbus::goto_command_mode()));
   add(l, fore.sign(lpbus::goto_stream_mode()));  // another link
   add(l, lpbus::goto_stream_mode());             // plain
   add(l, hand.sign(lpbus::set_stream_frequency(400)));
   seed("auth", "lpbus", l);
   auth::Signer cmd(k, auth::links::commands, auth::Content::json_lines, kTestSession, auth::Counting::sequence, 1);
-  Bytes j{0x03, 20, 60};
+  Bytes j{0x01, 0x03, 20, 60};
   const std::string line = "{\"t\":1.5,\"window\":3,\"valid\":true}\n";
   add(j, cmd.sign(Bytes(line.begin(), line.end())));
   add(j, Bytes(line.begin(), line.end()));
   add(j, cmd.sign(Bytes(line.begin(), line.end())));
   seed("auth", "json_lines", j);
   auth::Signer bridge(k, auth::links::myo_bridge, auth::Content::myo_bridge, kTestSession, auth::Counting::sequence, 9);
-  Bytes b{0x01, 63, 63};
+  Bytes b{0x00, 0x01, 63, 63};
   add(b, bridge.sign(myo::encode_bridge_frame(myo::BridgeKind::emg, 0, 0, Bytes(16, 1))));
   seed("auth", "myo_bridge", b);
+  // A challenge where the stream starts: the challenge decoder's seed.
+  Bytes c{0x01, 0x00, 19, 19};
+  const auto challenge = auth::Challenge{auth::links::emg, auth::Content::armband, kTestSession}.encode();
+  c.insert(c.end(), challenge.begin(), challenge.end());
+  add(c, arm.sign(emg));
+  seed("auth", "challenge", c);
+  // An earlier session's frame after the present one's (announced), and a version 1 frame.
+  auth::Signer earlier(k, auth::links::emg, auth::Content::armband, 0x99, auth::Counting::sequence, 10);
+  Bytes e{0x00, 0x00, 60, 60};
+  add(e, arm.sign(emg));
+  add(e, earlier.sign(emg));
+  add(e, {0x4D, 0x48, 0x41, 0x55, 1, 1, 12, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0});
+  add(e, Bytes(12 + 16, 7));
+  seed("auth", "sessions", e);
 }
 
 void safetensors_seeds() {
