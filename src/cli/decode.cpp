@@ -11,6 +11,7 @@
 #include "midhmi/decoder/output_columns.hpp"
 #include "midhmi/eval/decode_metrics.hpp"
 #include "midhmi/io/csv.hpp"
+#include "midhmi/io/recording_check.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi/models/default_model.hpp"
 #include "midhmi/online/recording_player.hpp"
@@ -94,7 +95,7 @@ int run_decode(int argc, char** argv) {
       "delta_px..delta_pz, robot_px..robot_pz, robot_qw..robot_qz.");
   if (!args.parse(argc, argv, std::cout)) return 0;
   const std::string recording_path = args.get("recording");
-  const io::Recording r = io::read_recording(recording_path);
+  const io::Recording r = io::read_untrusted_recording(recording_path);
   const auto model_path = args.get_optional("model") ? std::filesystem::path(args.get("model"))
                                                      : models::default_model_for(r.emg ? r.emg->channels() : 0);
   DecoderOptions options = decoder_options(args);

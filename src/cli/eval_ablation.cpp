@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "input_files.hpp"
 #include "midhmi/core/error.hpp"
+#include "midhmi/io/recording_check.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi/train/train_model.hpp"
 
@@ -53,7 +54,7 @@ int run_eval_ablation(int argc, char** argv) {
   // Sessions in natural order: the last of each subject is its test session.
   const auto files = expand_inputs({args.get("data")}, {".h5", ".hdf5"}, ".h5 recordings", "--data");
   for (const auto& f : files) {
-    io::Recording r = io::read_recording(f);
+    io::Recording r = io::read_untrusted_recording(f);
     by_subject[r.subject].emplace_back(f.string(), std::move(r));
   }
   for (const auto& [subject, sessions] : by_subject)

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "midhmi/core/error.hpp"
 #include "midhmi/drivers/recorded_frames.hpp"
+#include "midhmi/io/recording_check.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi/transport/byte_stream.hpp"
 #include "link_auth.hpp"
@@ -110,7 +111,7 @@ int run_replay(int argc, char** argv) {
   std::optional<std::string> emg_url = args.get_optional("emg"), hand_url = args.get_optional("hand-imu"),
                              fore_url = args.get_optional("forearm-imu");
   const std::string recording_path = args.get("recording");
-  const io::Recording r = io::read_recording(recording_path);
+  const io::Recording r = io::read_untrusted_recording(recording_path);
   if (auto to = args.get_optional("to")) {
     if (emg_url || hand_url || fore_url) throw UsageError("--to replaces --emg, --hand-imu and --forearm-imu: give one or the other");
     emg_url = shifted_port(*to, 0);

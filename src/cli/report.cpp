@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "midhmi/core/error.hpp"
 #include "midhmi/eval/decode_metrics.hpp"
+#include "midhmi/io/recording_check.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi/io/safetensors.hpp"
 #include "midhmi/models/model_file.hpp"
@@ -69,7 +70,7 @@ int run_report(int argc, char** argv) {
   if (max_points < 16) throw UsageError("--max-points: " + std::to_string(max_points) + " is too few (at least 16)");
 
   const report::DecodedSession decoded = report::read_decoded(decoded_path);
-  const io::Recording recording = io::read_recording(recording_path);
+  const io::Recording recording = io::read_untrusted_recording(recording_path);
   report::ReportOptions o;
   o.title = args.get("title");
   o.recording_name = recording_path.filename().string();

@@ -7,6 +7,7 @@
 #include "input_files.hpp"
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/number_format.hpp"
+#include "midhmi/io/recording_check.hpp"
 #include "midhmi/io/recording_file.hpp"
 
 namespace midhmi::cli {
@@ -72,7 +73,7 @@ void refuse_conflicts(const Args& args, const train::TrainConfig& asked, const t
 train::RecordingSet read_recordings(const std::vector<std::string>& items, const std::string& option) {
   train::RecordingSet s;
   for (const auto& f : expand_inputs(items, {".h5", ".hdf5"}, ".h5 recordings", option)) {
-    s.recordings.push_back(io::read_recording(f));
+    s.recordings.push_back(io::read_untrusted_recording(f));
     s.sources.push_back(f.string());
   }
   return s;
