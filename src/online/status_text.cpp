@@ -47,6 +47,7 @@ std::string summary_line(const SessionStatus& s, const std::vector<std::pair<std
     add("late", c.late);
     add("reconnects", c.reconnects);
     add("overflow", c.overflow);
+    add("clock_jumps", c.clock_jumps);
     if (st.role == StreamRole::emg) add("concealed", c.concealed);
     line += rejection_fields(n, c.auth);
     add("refused_sources", c.link.refused_sources);
@@ -82,6 +83,7 @@ std::string status_json(const SessionStatus& s) {
                      {"late", c.late},
                      {"duplicates", c.duplicates},
                      {"overflow", c.overflow},
+                     {"clock_jumps", c.clock_jumps},
                      {"refused_samples", refused(st.role)}});
   }
   nlohmann::ordered_json j = {{"links", std::move(links)},

@@ -6,6 +6,7 @@
 #include "midhmi/decoder/clock_map.hpp"
 #include "midhmi/drivers/armband_decoder.hpp"
 #include "midhmi/drivers/lpbus.hpp"
+#include "midhmi/core/number_format.hpp"
 #include "midhmi/online/link_auth.hpp"
 #include "midhmi/transport/endpoint.hpp"
 
@@ -32,9 +33,15 @@ struct StreamReader::Parsers {
   std::vector<float> emg;
   bool have_emg = false;
   std::uint64_t last_emg_ns = 0;
+  std::uint32_t last_sequence = 0;  // of the last armband frame delivered
+  std::uint64_t last_frame_samples = 0;
+  std::int64_t emg_shift_ns = 0;  // folds the device clock's jumps out of the sEMG's times
   std::uint64_t tick_base = 0;  // LP-BUS ticks are 32 bits: unwrapped here
   std::uint32_t last_ticks = 0;
   bool have_ticks = false;
+  std::int64_t tick_shift = 0;  // folds the IMU clock's jumps out of its ticks
+  std::uint64_t last_total_ticks = 0;
+  double last_imu_arrival = 0;
   double last_t = -INFINITY;
 
   Parsers(const ReaderConfig& c)
@@ -92,6 +99,7 @@ ReaderCounters StreamReader::snapshot() const noexcept {
   c.unusable = unusable_;
   c.reconnects = source_->reconnects();
   c.overflow = overflow_;
+  c.clock_jumps = clock_jumps_;
   c.auth = verifier_ ? verifier_->counters() : drivers::auth::VerifierCounters{};
   c.link = source_->link_counters();
   return c;
@@ -137,6 +145,14 @@ void StreamReader::note(const std::string& message) {
   inbox_.messages.push_back(std::string(role_name(role_)) + " (" + url_ + "): " + message);
 }
 
+void StreamReader::clock_jumped(double by_s) {
+  ++clock_jumps_;
+  std::lock_guard lock(inbox_.mutex);
+  if (clock_jumps_ <= 3)  // the first few, each once: a clock that keeps jumping must not flood stderr
+    inbox_.messages.push_back(std::string(role_name(role_)) + " (" + url_ + "): the device's clock jumped by " + format_number(by_s) +
+                              " s; its samples go on from where they were (" + std::to_string(clock_jumps_) + " so far)");
+}
+
 double StreamReader::session_time(double device_s, double arrival, bool observe) {
   Parsers& p = *parsers_;
   if (config_.device_clock) return device_s;
@@ -168,13 +184,30 @@ void StreamReader::on_emg_frame(const drivers::armband::FrameView& v, double arr
   }
   const auto period_ns = std::uint64_t(std::llround(1e9 / config_.emg_rate_hz));
   const std::uint64_t frame_period = h.samples > 1 ? h.sample_period_ns : period_ns;
-  const std::uint64_t last_ns = h.device_time_ns + (h.samples - 1u) * frame_period;
+  // A clock jump: the frame's time is off by more than kClockJumpS from what
+  // its sequence number says (frames lost included). It is folded out, so
+  // that the samples go on on one time line, as the armband took them.
+  const std::int64_t shifted_ns = std::int64_t(h.device_time_ns) + p.emg_shift_ns;  // may lie before 0 until folded
+  std::uint64_t first_ns = std::uint64_t(std::max<std::int64_t>(shifted_ns, 0));
+  if (p.have_emg) {
+    const std::uint32_t step = h.sequence - p.last_sequence;  // frames since the last one (wraps)
+    const std::uint64_t expected = p.last_emg_ns + frame_period + std::uint64_t(step - 1u) * p.last_frame_samples * frame_period;
+    const double off_s = double(shifted_ns - std::int64_t(expected)) / 1e9;
+    if (step >= 1 && step < (1u << 20) && std::abs(off_s) > kClockJumpS) {
+      p.emg_shift_ns += std::int64_t(expected) - shifted_ns;
+      first_ns = expected;
+      clock_jumped(off_s);
+    }
+  }
+  p.last_sequence = h.sequence;
+  p.last_frame_samples = h.samples;
+  const std::uint64_t last_ns = first_ns + (h.samples - 1u) * frame_period;
   if (!config_.device_clock) p.clock.observe(double(last_ns) / 1e9, arrival);  // sent after its last sample
   // Lost frames: the samples they held are concealed (the last sample
   // repeated at their times), up to max_gap_s, so that the windows stay
   // on the armband's sample grid; longer gaps stay gaps for the Decoder.
-  if (p.have_emg && h.device_time_ns > p.last_emg_ns + period_ns + period_ns / 2) {
-    const std::uint64_t gap = h.device_time_ns - p.last_emg_ns;
+  if (p.have_emg && first_ns > p.last_emg_ns + period_ns + period_ns / 2) {
+    const std::uint64_t gap = first_ns - p.last_emg_ns;
     if (double(gap) <= config_.max_gap_s * 1e9) {
       const std::uint64_t missing = std::uint64_t(std::llround(double(gap) / double(period_ns))) - 1;
       for (std::uint64_t k = 1; k <= missing; ++k) emit_emg(p.last_emg_ns + k * period_ns, p.emg.data(), true, arrival);
@@ -182,7 +215,7 @@ void StreamReader::on_emg_frame(const drivers::armband::FrameView& v, double arr
   }
   for (std::size_t k = 0; k < h.samples; ++k) {
     for (std::size_t c = 0; c < h.channels; ++c) p.emg[c] = float(v.value(k, c));
-    const std::uint64_t ns = h.device_time_ns + k * frame_period;
+    const std::uint64_t ns = first_ns + k * frame_period;
     if (p.have_emg && ns <= p.last_emg_ns) continue;  // not after the last one: the Decoder would reject it anyway
     emit_emg(ns, p.emg.data(), false, arrival);
     p.last_emg_ns = ns;
@@ -225,9 +258,25 @@ void StreamReader::parse_plain(const std::uint8_t* data, std::size_t n, double a
     if (p.have_ticks && s.timestamp_ticks < p.last_ticks && p.last_ticks - s.timestamp_ticks > (1u << 31))
       p.tick_base += std::uint64_t(1) << 32;  // the 32-bit counter wrapped
     p.last_ticks = s.timestamp_ticks;
+    const std::int64_t shifted = std::int64_t(p.tick_base + s.timestamp_ticks) + p.tick_shift;  // may lie before 0 until folded
+    std::uint64_t total = std::uint64_t(std::max<std::int64_t>(shifted, 0));
+    // A clock jump: back by more than kClockJumpS, or forward by more than
+    // that beyond the time that passed here. LP-BUS has no sequence number,
+    // so a sender faster than real time that also lost that much of its
+    // stream is taken for a jump too. Folded out one tick after the last.
+    if (p.have_ticks) {
+      const double ahead_s = double(shifted - std::int64_t(p.last_total_ticks + 1)) / lp::kTicksPerSecond;
+      if (ahead_s < -kClockJumpS || ahead_s > kClockJumpS + (arrival - p.last_imu_arrival)) {
+        p.tick_shift += std::int64_t(p.last_total_ticks + 1) - shifted;
+        total = p.last_total_ticks + 1;
+        clock_jumped(ahead_s);
+      }
+    }
+    p.last_total_ticks = total;
+    p.last_imu_arrival = arrival;
     p.have_ticks = true;
     // ticks / 400 (not ticks * 0.0025) gives the very doubles k / 400 of a recording on the tick grid.
-    const double device_s = double(p.tick_base + s.timestamp_ticks) / lp::kTicksPerSecond;
+    const double device_s = double(total) / lp::kTicksPerSecond;
     double* row = stage();
     row[0] = session_time(device_s, arrival, true);
     row[1] = arrival;
@@ -317,7 +366,8 @@ void StreamReader::run() {
       finish_parsers(arrival);
       const ReaderCounters c = snapshot();
       retired_ = c;
-      retired_.bytes = retired_.samples = retired_.concealed = retired_.unusable = retired_.reconnects = retired_.overflow = 0;
+      retired_.bytes = retired_.samples = retired_.concealed = retired_.unusable = retired_.reconnects = retired_.overflow =
+          retired_.clock_jumps = 0;
       parsers_ = std::make_unique<Parsers>(config_);
     }
     if (!staged_.empty()) hand_over();

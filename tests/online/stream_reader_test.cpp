@@ -8,6 +8,8 @@
 #include <fstream>
 #include <thread>
 
+#include "midhmi/drivers/armband_stream.hpp"
+#include "midhmi/drivers/byte_order.hpp"
 #include "midhmi/drivers/lpbus.hpp"
 #include "midhmi/drivers/recorded_frames.hpp"
 #include "midhmi/online/live_input.hpp"
@@ -172,6 +174,93 @@ io::ImuStream as_lpbus_delivers(const io::ImuStream& s) {
 // The whole live path in process (readers, merge, Decoder, sinks) over a
 // recording's device streams in files, on the devices' clock: what
 // `midhmi serve` computes is what offline decoding computes.
+// The armband frames of `bytes`, each from frame `from` on with its device time moved by `shift_ns`.
+std::vector<std::uint8_t> shift_armband(const std::vector<std::uint8_t>& bytes, std::size_t from, std::int64_t shift_ns) {
+  std::vector<std::uint8_t> out;
+  std::size_t k = 0;
+  for (std::size_t at = 0; at < bytes.size(); ++k) {
+    const auto h = drivers::armband::parse_header(std::span(bytes).subspan(at), 1 << 20);
+    EXPECT_TRUE(h.has_value());
+    const std::size_t size = drivers::armband::kOverhead + h->payload_size();
+    auto header = *h;
+    if (k >= from) header.device_time_ns = std::uint64_t(std::int64_t(header.device_time_ns) + shift_ns);
+    const auto f = drivers::armband::encode_frame(header, std::span(bytes).subspan(at + drivers::armband::kHeaderSize, h->payload_size()));
+    out.insert(out.end(), f.begin(), f.end());
+    at += size;
+  }
+  return out;
+}
+
+// The LP-BUS data frames of `bytes`, each from data frame `from` on with its timestamp moved by `shift_ticks`.
+std::vector<std::uint8_t> shift_lpbus(const std::vector<std::uint8_t>& bytes, std::size_t from, std::int64_t shift_ticks) {
+  std::vector<std::uint8_t> out;
+  std::size_t k = 0;
+  for (std::size_t at = 0; at < bytes.size();) {
+    const std::uint16_t id = drivers::load_u16(bytes.data() + at + 1), command = drivers::load_u16(bytes.data() + at + 3),
+                        length = drivers::load_u16(bytes.data() + at + 5);
+    std::vector<std::uint8_t> payload(bytes.begin() + std::ptrdiff_t(at + 7), bytes.begin() + std::ptrdiff_t(at + 7 + length));
+    if (command == 9 && k++ >= from)
+      drivers::store_u32(payload.data(), std::uint32_t(std::int64_t(drivers::load_u32(payload.data())) + shift_ticks));
+    const auto f = drivers::lpbus::encode_frame(id, command, payload);
+    out.insert(out.end(), f.begin(), f.end());
+    at += drivers::lpbus::kOverhead + length;
+  }
+  return out;
+}
+
+TEST(Session, ADeviceClockThatJumpsIsFoldedOutCountedAndDecodesAsWithoutTheJump) {
+  test::TempDir dir("online-clock-jump");
+  const io::Recording r = test::small_recording(1.5, 5);
+  // The armband's clock jumps 5 s forward at 0.6 s and 3 s back at 1.0 s
+  // (frames of 8 samples, 4 ms); the hand IMU's the same (2.5 ms ticks).
+  const auto emg = frames_of(drivers::emg_frames(*r.emg, 8, "emg"));
+  write_bytes(dir.path() / "emg.bin", shift_armband(shift_armband(emg, 150, 5'000'000'000), 250, -3'000'000'000));
+  const auto hand = frames_of(drivers::lpbus_frames(*r.imu_hand, "hand"));
+  write_bytes(dir.path() / "hand.bin", shift_lpbus(shift_lpbus(hand, 240, 2000), 400, -1200));
+  write_bytes(dir.path() / "forearm.bin", frames_of(drivers::lpbus_frames(*r.imu_forearm, "forearm")));
+  io::Recording ticked = r;
+  ticked.imu_hand = as_lpbus_delivers(*r.imu_hand);
+  ticked.imu_forearm = as_lpbus_delivers(*r.imu_forearm);
+  Decoder offline = Decoder::from_file(kModel);
+  std::vector<DecoderOutput> expected;
+  play_recording(offline, ticked, [&](const DecoderOutput& o) { expected.push_back(o); });
+
+  Decoder live = Decoder::from_file(kModel);
+  SessionOptions so;
+  so.device_clock = true;
+  so.merge_wait_s = 5;
+  Session s(live, so);
+  std::vector<DecoderOutput> got;
+  CallbackSink sink([&](const DecoderOutput& o, const CommandContext&) { got.push_back(o); });
+  s.add_sink(sink);
+  ReaderConfig c = s.reader_config();
+  c.lpbus_config = drivers::lpbus::Config::parse("0x00041806");
+  s.add_stream(StreamRole::emg, "file://" + (dir.path() / "emg.bin").string(), c);
+  s.add_stream(StreamRole::hand, "file://" + (dir.path() / "hand.bin").string(), c);
+  s.add_stream(StreamRole::forearm, "file://" + (dir.path() / "forearm.bin").string(), c);
+  s.start();
+  EXPECT_EQ(s.run(RunLimits{.duration_s = 20}), RunEnd::streams_ended);
+  s.finish();
+  // Every window on one time line, as without the jumps: none mixes the clock before a jump with the clock after it.
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].window, expected[i].window) << "output " << i;
+    EXPECT_EQ(got[i].t, expected[i].t);
+    EXPECT_TRUE((got[i].probabilities.array() == expected[i].probabilities.array()).all()) << "output " << i;
+    EXPECT_EQ(got[i].hand_position, expected[i].hand_position) << "output " << i;
+  }
+  const SessionStatus st = s.status();
+  EXPECT_EQ(st.streams[0].counters.clock_jumps, 2);
+  EXPECT_EQ(st.streams[1].counters.clock_jumps, 2);
+  EXPECT_EQ(st.streams[2].counters.clock_jumps, 0);
+  EXPECT_EQ(st.streams[0].counters.samples, 3000);
+  EXPECT_EQ(st.streams[1].counters.samples, 600);
+  const auto messages = s.take_messages();
+  EXPECT_TRUE(std::any_of(messages.begin(), messages.end(), [](const std::string& m) {
+    return m.find("hand (") == 0 && m.find("the device's clock jumped by -3 s") != std::string::npos;
+  })) << testing::PrintToString(messages);
+}
+
 TEST(Session, LiveStreamsOverFilesDecodeExactlyAsThePlayback) {
   test::TempDir dir("online-session");
   const io::Recording r = test::small_recording(1.5, 5);

@@ -88,9 +88,16 @@ struct ReaderCounters {
   long samples = 0, concealed = 0, reconnects = 0;
   ///@}
   long overflow = 0;   ///< samples dropped because the session fell behind (datagram links only)
+  /// Jumps of the device's clock (forward or back) folded out of the timestamps (docs/protocols.md, "Device clocks").
+  long clock_jumps = 0;
   drivers::auth::VerifierCounters auth;  ///< of the link's key (all zero without one)
   transport::LinkCounters link;          ///< what the endpoint refused or closed
 };
+
+/// A device clock that moves by more than this against what the stream's
+/// samples say (the armband: its frames' sequence numbers; an IMU: the time
+/// that passed on this host), forward or back, has jumped.
+inline constexpr double kClockJumpS = 0.25;
 
 /// Row layout of the samples:
 ///   [0] session time, [1] host time its bytes arrived, [2] flag, then values.
@@ -166,7 +173,8 @@ class StreamReader {
   ReaderCounters counters_;
   // Reader thread only:
   ReaderCounters retired_;  // of the parsers of earlier connections
-  long samples_ = 0, concealed_ = 0, unusable_ = 0, bytes_ = 0, overflow_ = 0;
+  long samples_ = 0, concealed_ = 0, unusable_ = 0, bytes_ = 0, overflow_ = 0, clock_jumps_ = 0;
+  void clock_jumped(double by_s);
   static constexpr std::size_t kVerified = std::size_t(-1);
   std::size_t unverified_ = 0;  // bytes of this connection before its first frame that verified; kVerified after it
   bool link_carried_ = false;   // this connection brought bytes that reached the parsers
