@@ -14,6 +14,7 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/transport/byte_stream.hpp"
 #include "posix_socket.hpp"
+#include "queued_file_sink.hpp"
 #include "tcp_streams.hpp"
 
 namespace midhmi::transport {
@@ -209,7 +210,10 @@ std::unique_ptr<ByteSink> open_sink(const Endpoint& e, const SinkOptions& option
     case Endpoint::Kind::tcp:
     case Endpoint::Kind::tcp_listen: return detail::make_tcp_sink(e, options, e.queue.value_or(options.queue_bytes));
     case Endpoint::Kind::udp: return std::make_unique<UdpSink>(e);
-    case Endpoint::Kind::file: return std::make_unique<FileSink>(e);
+    case Endpoint::Kind::file:
+      // With a queue, the writer never waits for the disk (nor for a FIFO's reader).
+      if (options.queue_bytes > 0) return detail::make_queued_file_sink(e, options.queue_bytes);
+      return std::make_unique<FileSink>(e);
     case Endpoint::Kind::serial: break;
   }
   throw ConfigError("endpoint '" + e.url + "': cannot write to a serial port here (use it as a source)");
