@@ -442,7 +442,8 @@ TEST_F(AuthLoopback, AConnectionWithNothingThatVerifiesGivesWayToTheDevice) {
       ++forged;
     }
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the intruder is served first
+  // The intruder connected first, so serve serves it first; replay starts once its flood runs.
+  for (int i = 0; i < 3000 && forged < 10; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   const auto replay = test::run_cli("replay --recording " + recording().string() + " --emg " + url("tcp", ports[0]) + " --hand-imu " +
                                     url("tcp", ports[1]) + " --forearm-imu " + url("tcp", ports[2]) + " --speed 0 --key " +
                                     key_path_.string());

@@ -133,7 +133,7 @@ TEST_F(Faults, BurstLossOverUdpIsConcealedAndNoCommandHoldsANonFiniteValue) {
                    url("udp", p[2]), "--commands", "file://" + out.string(), "--idle-exit", "1", "--quiet"},
                   dir / "serve.err");
     const ChildGuard guard{serve};
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // serve binds its ports
+    for (int port : p) ASSERT_TRUE(wait_udp_bound(port)) << "serve did not bind udp port " << port;
     // A second of loss on every link, from 1 s on.
     const std::vector<Fault> burst{Fault{.kind = Fault::Kind::drop, .at_s = 1.0, .for_s = 1.0, .rate = rate}};
     FaultRelay e(FaultRelay::Protocol::udp, p[0], burst, 1), h(FaultRelay::Protocol::udp, p[1], burst, 2),

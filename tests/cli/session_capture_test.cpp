@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <poll.h>
+#include <signal.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -71,7 +72,11 @@ std::uint64_t resend(int port, const Bytes& bytes) {
     done += std::size_t(n);
   }
   ::shutdown(s, SHUT_WR);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // Until serve has read it all and closed its side (or closed the connection early).
+  for (pollfd p{s, POLLIN, 0}; ::poll(&p, 1, 10000) > 0;) {
+    std::uint8_t drain[256];
+    if (::recv(s, drain, sizeof drain, 0) <= 0) break;
+  }
   ::close(s);
   return got == sizeof c ? auth::Challenge::decode(c).session : 0;
 }
@@ -116,11 +121,12 @@ TEST_F(SessionCapture, ATcpSessionCapturedAndSentToANewServeDecodesNothing) {
 
   // The same bytes, later, to a new serve with the same key.
   const std::vector<int> b = free_ports(3);
-  const Child serve_b = start_serve("tcp-listen", b, key_path_, dir, "b", {"--duration", "4"});
+  const Child serve_b = start_serve("tcp-listen", b, key_path_, dir, "b", {});
   const ChildGuard guard_b{serve_b};
   resend(b[0], emg);
   resend(b[1], hand);
   resend(b[2], forearm);
+  ::kill(serve_b.pid, SIGTERM);  // serve has closed every connection: it has judged every byte
   const Served replayed = finish(serve_b, dir, "b", *key_);
   ASSERT_EQ(replayed.exit, 0) << replayed.err;
   EXPECT_EQ(replayed.commands.size(), 0u);
@@ -152,7 +158,7 @@ TEST_F(SessionCapture, TheCapturedSessionWithTheNewSessionIdWrittenInFailsItsTag
   re.stop();
   // An attacker connects, reads the new session's id, and writes it into every captured frame.
   const std::vector<int> b = free_ports(3);
-  const Child serve_b = start_serve("tcp-listen", b, key_path_, dir, "b", {"--duration", "3"});
+  const Child serve_b = start_serve("tcp-listen", b, key_path_, dir, "b", {});
   const ChildGuard guard_b{serve_b};
   const int s = connect_loopback(b[0], 500);
   ASSERT_GE(s, 0);
@@ -169,8 +175,17 @@ TEST_F(SessionCapture, TheCapturedSessionWithTheNewSessionIdWrittenInFailsItsTag
     drivers::store_u64(relabelled.data() + at + 12, auth::Challenge::decode(c).session);
     at += auth::kOverhead + drivers::load_u16(relabelled.data() + at + 6);
   }
-  EXPECT_EQ(::send(s, relabelled.data(), relabelled.size(), MSG_NOSIGNAL), ssize_t(relabelled.size()));
+  for (std::size_t done = 0; done < relabelled.size();) {  // until serve closes the connection
+    const ssize_t n = ::send(s, relabelled.data() + done, relabelled.size() - done, MSG_NOSIGNAL);
+    if (n <= 0) break;
+    done += std::size_t(n);
+  }
   ::shutdown(s, SHUT_WR);
+  for (pollfd p{s, POLLIN, 0}; ::poll(&p, 1, 10000) > 0;) {
+    std::uint8_t drain[256];
+    if (::recv(s, drain, sizeof drain, 0) <= 0) break;
+  }
+  ::kill(serve_b.pid, SIGTERM);
   const Served r = finish(serve_b, dir, "b", *key_);
   ::close(s);
   ASSERT_EQ(r.exit, 0) << r.err;
@@ -186,7 +201,7 @@ TEST_F(SessionCapture, AUdpSessionSentAgainAfterTheFreshnessBoundDecodesNothing)
   const std::vector<int> a{free_port(SOCK_DGRAM), free_port(SOCK_DGRAM), free_port(SOCK_DGRAM)};
   const Child serve_a = start_serve("udp", a, key_path_, dir, "a", {"--idle-exit", "1"});
   const ChildGuard guard_a{serve_a};
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // serve binds its ports
+  for (int port : a) ASSERT_TRUE(wait_udp_bound(port)) << "serve did not bind udp port " << port;
   FaultRelay re(FaultRelay::Protocol::udp, a[0]), rh(FaultRelay::Protocol::udp, a[1]), rf(FaultRelay::Protocol::udp, a[2]);
   const auto replay = run_cli("replay --recording " + (*dir_ / "r.h5").string() + " --emg " + url("udp", re.port()) + " --hand-imu " +
                               url("udp", rh.port()) + " --forearm-imu " + url("udp", rf.port()) + " --speed 1 --key " + key_path_.string());
@@ -199,9 +214,10 @@ TEST_F(SessionCapture, AUdpSessionSentAgainAfterTheFreshnessBoundDecodesNothing)
 
   // Past the freshness bound (1 s here), datagram by datagram, to a new serve.
   const std::vector<int> b{free_port(SOCK_DGRAM), free_port(SOCK_DGRAM), free_port(SOCK_DGRAM)};
-  const Child serve_b = start_serve("udp", b, key_path_, dir, "b", {"--freshness", "1", "--duration", "3"});
+  const Child serve_b = start_serve("udp", b, key_path_, dir, "b", {"--freshness", "1", "--duration", "6"});
   const ChildGuard guard_b{serve_b};
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  for (int port : b) ASSERT_TRUE(wait_udp_bound(port)) << "serve did not bind udp port " << port;
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the capture's newest frame is 1.5 s old: past the bound
   const int s = ::socket(AF_INET, SOCK_DGRAM, 0);
   for (int k = 0; k < 3; ++k) {
     const Bytes bytes = (k == 0 ? re : k == 1 ? rh : rf).captured();
@@ -240,7 +256,7 @@ Bytes version1_frame(const LinkKey& key, std::uint32_t link, auth::Content conte
 TEST_F(SessionCapture, ASenderWithoutSessionsIsToldSoByName) {
   TempDir dir("session-old-firmware");
   const std::vector<int> a = free_ports(3);
-  const Child serve = start_serve("tcp-listen", a, key_path_, dir, "old", {"--duration", "3"});
+  const Child serve = start_serve("tcp-listen", a, key_path_, dir, "old", {});
   const ChildGuard guard{serve};
   drivers::armband::Header h;
   h.samples = 8;
@@ -256,6 +272,12 @@ TEST_F(SessionCapture, ASenderWithoutSessionsIsToldSoByName) {
   const int s = connect_loopback(a[0], 500);
   ASSERT_GE(s, 0);
   EXPECT_EQ(::send(s, frames.data(), frames.size(), MSG_NOSIGNAL), ssize_t(frames.size()));
+  ::shutdown(s, SHUT_WR);
+  for (pollfd p{s, POLLIN, 0}; ::poll(&p, 1, 10000) > 0;) {  // serve's challenge, then its end of the connection
+    std::uint8_t drain[256];
+    if (::recv(s, drain, sizeof drain, 0) <= 0) break;
+  }
+  ::kill(serve.pid, SIGTERM);
   const Served r = finish(serve, dir, "old", *key_);
   ::close(s);
   ASSERT_EQ(r.exit, 0) << r.err;

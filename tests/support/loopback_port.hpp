@@ -51,4 +51,23 @@ inline int connect_loopback(int port, int attempts, int rcvbuf = 0) {
   return -1;
 }
 
+/// Waits until some process has bound UDP port `port` on the loopback (a
+/// server under test that is starting), up to `timeout`: a bind of our own
+/// fails once it has. True when it has.
+inline bool wait_udp_bound(int port, std::chrono::milliseconds timeout = std::chrono::milliseconds(30000)) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const int s = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(std::uint16_t(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    const bool taken = ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0;
+    ::close(s);
+    if (taken) return true;
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
 }  // namespace midhmi::test
