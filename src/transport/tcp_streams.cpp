@@ -171,6 +171,15 @@ class TcpListenSource final : public ByteSource {
   LinkCounters counters_;
 };
 
+// Reads and forgets what a sink's peer sent and nobody read: a socket closed
+// with unread bytes ends in a reset, which makes the peer's kernel drop what
+// it had received and not yet handed on (the last commands).
+void discard_unread(int fd) {
+  std::uint8_t buffer[4096];
+  while (::recv(fd, buffer, sizeof buffer, MSG_DONTWAIT) > 0) {
+  }
+}
+
 // A sink connection's session (SinkOptions::sessions): its peer's greeting
 // as it comes in, then the framing of every message for it.
 struct Greeting {
@@ -234,6 +243,9 @@ class TcpClientSink final : public ByteSink {
  public:
   TcpClientSink(const Endpoint& e, const SinkOptions& o, std::size_t queue)
       : e_(e), options_(o), queue_(queue), conn_(e, kSendTimeout, queue > 0), pending_(queue), greeting_(SinkOptions{}) {}
+  ~TcpClientSink() override {
+    if (conn_.connected()) discard_unread(conn_.fd());
+  }
 
   void write(std::span<const std::uint8_t> b) override {
     // A sink that must not wait does not wait for a connection, or a greeting, either.
@@ -339,6 +351,9 @@ class TcpClientSink final : public ByteSink {
 class TcpListenSink final : public ByteSink {
  public:
   TcpListenSink(const Endpoint& e, const SinkOptions& o, std::size_t queue) : e_(e), options_(o), queue_(queue), listener_(tcp_listen(e)) {}
+  ~TcpListenSink() override {
+    for (Client& c : clients_) discard_unread(c.fd.get());
+  }
 
   void write(std::span<const std::uint8_t> b) override {
     std::uint32_t peer = 0;

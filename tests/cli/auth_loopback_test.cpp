@@ -381,7 +381,7 @@ TEST_F(AuthLoopback, AFloodAtAHundredTimesTheDeviceRateChangesNoCommand) {
   const std::vector<int> ports = free_ports(3);
   const int pe = ports[0], ph = ports[1], pf = ports[2];
   const auto url = [](const char* scheme, int port) { return std::string(scheme) + "://127.0.0.1:" + std::to_string(port); };
-  Collector collector;
+  Collector collector(true);
   const Child serve = spawn_cli({"serve", "--model", model(), "--emg", url("tcp-listen", pe), "--hand-imu", url("tcp-listen", ph),
                                  "--forearm-imu", url("tcp-listen", pf), "--commands", url("tcp", collector.port()), "--clock", "device",
                                  "--merge-wait", "5", "--quiet", "--key", key_path_.string()},
@@ -418,7 +418,7 @@ TEST_F(AuthLoopback, AConnectionWithNothingThatVerifiesGivesWayToTheDevice) {
   test::TempDir dir("auth-intruder");
   const std::vector<int> ports = free_ports(3);
   const auto url = [](const char* scheme, int port) { return std::string(scheme) + "://127.0.0.1:" + std::to_string(port); };
-  Collector collector;
+  Collector collector(true);
   const Child serve = spawn_cli({"serve", "--model", model(), "--emg", url("tcp-listen", ports[0]), "--hand-imu",
                                  url("tcp-listen", ports[1]), "--forearm-imu", url("tcp-listen", ports[2]), "--commands",
                                  url("tcp", collector.port()), "--clock", "device", "--merge-wait", "5", "--quiet", "--key",

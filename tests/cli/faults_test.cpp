@@ -90,7 +90,8 @@ TEST_F(Faults, ADeviceThatDisconnectsMidGraspHoldsWithinTheWatchdogAndResumesWit
     const json& c = commands[i];
     const auto& f = c["flags"];
     const bool silent = std::find(f.begin(), f.end(), "hand_imu_silent") != f.end();
-    if (silent && !std::isfinite(gone)) gone = c["t"].get<double>();
+    // (Before the first valid command the links are still starting: not the drop.)
+    if (silent && before && !std::isfinite(gone)) gone = c["t"].get<double>();
     if (!std::isfinite(gone) && c["valid"].get<bool>()) before = &c;
     if (std::isfinite(gone) && !silent && c["valid"].get<bool>() && !after) {
       after = &c;

@@ -16,6 +16,7 @@
 #include "midhmi/online/recording_player.hpp"
 #include "midhmi/online/session.hpp"
 #include "cli_loopback.hpp"
+#include "frame_shift.hpp"
 #include "midhmi_test.hpp"
 #include "small_session.hpp"
 
@@ -181,12 +182,10 @@ std::vector<std::uint8_t> shift_armband(const std::vector<std::uint8_t>& bytes, 
   for (std::size_t at = 0; at < bytes.size(); ++k) {
     const auto h = drivers::armband::parse_header(std::span(bytes).subspan(at), 1 << 20);
     EXPECT_TRUE(h.has_value());
-    const std::size_t size = drivers::armband::kOverhead + h->payload_size();
-    auto header = *h;
-    if (k >= from) header.device_time_ns = std::uint64_t(std::int64_t(header.device_time_ns) + shift_ns);
-    const auto f = drivers::armband::encode_frame(header, std::span(bytes).subspan(at + drivers::armband::kHeaderSize, h->payload_size()));
+    const auto frame = std::span(bytes).subspan(at, drivers::armband::kOverhead + h->payload_size());
+    const auto f = k >= from ? test::shifted_armband_frame(frame, shift_ns) : std::vector<std::uint8_t>(frame.begin(), frame.end());
     out.insert(out.end(), f.begin(), f.end());
-    at += size;
+    at += frame.size();
   }
   return out;
 }
@@ -196,14 +195,11 @@ std::vector<std::uint8_t> shift_lpbus(const std::vector<std::uint8_t>& bytes, st
   std::vector<std::uint8_t> out;
   std::size_t k = 0;
   for (std::size_t at = 0; at < bytes.size();) {
-    const std::uint16_t id = drivers::load_u16(bytes.data() + at + 1), command = drivers::load_u16(bytes.data() + at + 3),
-                        length = drivers::load_u16(bytes.data() + at + 5);
-    std::vector<std::uint8_t> payload(bytes.begin() + std::ptrdiff_t(at + 7), bytes.begin() + std::ptrdiff_t(at + 7 + length));
-    if (command == 9 && k++ >= from)
-      drivers::store_u32(payload.data(), std::uint32_t(std::int64_t(drivers::load_u32(payload.data())) + shift_ticks));
-    const auto f = drivers::lpbus::encode_frame(id, command, payload);
+    const auto frame = std::span(bytes).subspan(at, drivers::lpbus::kOverhead + drivers::load_u16(bytes.data() + at + 5));
+    const bool data = drivers::load_u16(frame.data() + 3) == std::uint16_t(drivers::lpbus::Command::get_sensor_data);
+    const auto f = data && k++ >= from ? test::shifted_lpbus_frame(frame, shift_ticks) : std::vector<std::uint8_t>(frame.begin(), frame.end());
     out.insert(out.end(), f.begin(), f.end());
-    at += drivers::lpbus::kOverhead + length;
+    at += frame.size();
   }
   return out;
 }

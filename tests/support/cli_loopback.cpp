@@ -88,7 +88,7 @@ void send_commands_challenge(int fd, std::uint64_t session) {
   EXPECT_EQ(::send(fd, c.data(), c.size(), MSG_NOSIGNAL), ssize_t(c.size()));
 }
 
-Collector::Collector() : listener_(::socket(AF_INET, SOCK_STREAM, 0)), session_(drivers::auth::new_session_id()) {
+Collector::Collector(bool greet) : listener_(::socket(AF_INET, SOCK_STREAM, 0)), session_(greet ? drivers::auth::new_session_id() : 0) {
   port_ = bind_loopback(listener_);
   EXPECT_GT(port_, 0);
   EXPECT_EQ(::listen(listener_, 1), 0);
@@ -96,7 +96,7 @@ Collector::Collector() : listener_(::socket(AF_INET, SOCK_STREAM, 0)), session_(
     pollfd p{listener_, POLLIN, 0};
     if (::poll(&p, 1, 60000) <= 0) return;
     const int c = ::accept(listener_, nullptr, nullptr);
-    send_commands_challenge(c, session_);
+    if (session_) send_commands_challenge(c, session_);
     char buf[65536];
     for (ssize_t n; (n = ::recv(c, buf, sizeof buf, 0)) > 0;) text_.append(buf, std::size_t(n));
     ::close(c);
@@ -169,7 +169,7 @@ Loopback run_loopback(const std::filesystem::path& recording, const TempDir& dir
   const std::vector<int> ports = free_ports(3);
   const int pe = ports[0], ph = ports[1], pf = ports[2];
   const auto url = [](const char* scheme, int port) { return std::string(scheme) + "://127.0.0.1:" + std::to_string(port); };
-  Collector collector;
+  Collector collector(commands_key != nullptr);
   std::vector<std::string> args{"serve",
                                 "--model",
                                 small_model(),

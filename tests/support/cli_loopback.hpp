@@ -42,12 +42,12 @@ std::vector<nlohmann::json> commands_in(const std::string& bytes, const LinkKey*
 /// socket `fd`, as a commands client with a key does on connecting.
 void send_commands_challenge(int fd, std::uint64_t session);
 
-/// The commands' receiver: listens before serve starts, sends serve the
-/// challenge of its session (which serve ignores without a key), reads
-/// until serve closes.
+/// The commands' receiver: listens before serve starts, reads until serve
+/// closes. `greet`: it sends serve the challenge of its session first, as a
+/// client with a key does (serve must have a commands key then).
 class Collector {
  public:
-  Collector();
+  explicit Collector(bool greet = false);
   ~Collector();
   Collector(const Collector&) = delete;
   Collector& operator=(const Collector&) = delete;
