@@ -141,13 +141,14 @@ TEST(Soak, ServeStreamsForMinutesWithoutGrowing) {
   const std::string err = read_file(dir / "serve.err");
   ASSERT_FALSE(failed) << "a link to serve failed: " << err.substr(0, 2000);
   ASSERT_EQ(exit, 0) << err.substr(err.size() > 4000 ? err.size() - 4000 : 0);
-  // The status lines: latency p99 once a second.
+  // The status lines: the latency p99 of each second ("... | latency p50 4.06 ms, p99 4.79 ms").
   std::vector<double> p99;
   std::istringstream lines(err);
   for (std::string l; std::getline(lines, l);) {
-    const auto k = l.find(" latency_p99_ms=");
-    if (l.find("commands=") == std::string::npos || k == std::string::npos) continue;
-    const double v = std::atof(l.c_str() + k + 16);
+    const auto k = l.find("| latency p50 ");
+    const auto q = l.find(", p99 ", k == std::string::npos ? 0 : k);
+    if (k == std::string::npos || q == std::string::npos) continue;
+    const double v = std::atof(l.c_str() + q + 6);
     if (std::isfinite(v)) p99.push_back(v);
   }
   ASSERT_GT(rss.size(), 4u);
