@@ -50,6 +50,12 @@ bool CommandReader::read(std::chrono::milliseconds timeout, const std::function<
   return !source_->finished();
 }
 
+bool CommandReader::connected() const noexcept {
+  if (!source_->connected()) return false;
+  const bool challenged = verifier_ && verifier_->options().sessions == drivers::auth::VerifierOptions::Sessions::challenged;
+  return !challenged || greeted_connection_ == source_->reconnects();
+}
+
 drivers::auth::VerifierCounters CommandReader::auth_counters() const {
   return verifier_ ? verifier_->counters() : drivers::auth::VerifierCounters{};
 }

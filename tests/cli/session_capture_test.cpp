@@ -7,6 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <poll.h>
+
+#include <atomic>
+#include <deque>
+#include <thread>
 #include <signal.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -18,6 +22,7 @@
 #include "midhmi/drivers/byte_order.hpp"
 #include "midhmi/drivers/hmac_sha256.hpp"
 #include "midhmi/io/recording_file.hpp"
+#include "midhmi/online/command_reader.hpp"
 
 namespace midhmi {
 namespace {
@@ -239,6 +244,60 @@ TEST_F(SessionCapture, AUdpSessionSentAgainAfterTheFreshnessBoundDecodesNothing)
   EXPECT_EQ(summary_field(replayed.err, "emg_authenticated"), 0);
   EXPECT_GT(summary_field(replayed.err, "emg_stale"), 700);
   EXPECT_GT(summary_field(replayed.err, "hand_stale"), 1000);
+}
+
+TEST_F(SessionCapture, EveryCommandsClientGetsTheCommandsInASessionOfItsOwn) {
+  TempDir dir("session-commands");
+  const std::vector<int> a = free_ports(4);
+  std::vector<std::string> args{"serve", "--model", small_model(), "--emg", url("tcp-listen", a[0]), "--hand-imu", url("tcp-listen", a[1]),
+                                "--forearm-imu", url("tcp-listen", a[2]), "--commands", url("tcp-listen", a[3]), "--clock", "device",
+                                "--merge-wait", "5", "--quiet", "--key", key_path_.string()};
+  const Child serve = spawn_cli(args, dir / "serve.err");
+  const ChildGuard guard{serve};
+  // Two robot-side clients with the key, and one with another key: each greets serve with its own session.
+  write_key_file(dir / "other.key", LinkKey::generate());
+  struct Client {
+    explicit Client(online::CommandReader r) : reader(std::move(r)) {}
+    online::CommandReader reader;  // used by its thread alone
+    std::vector<nlohmann::json> lines;
+    std::atomic<bool> up{false};
+  };
+  std::deque<Client> clients;
+  clients.emplace_back(online::CommandReader(url("tcp", a[3]), *key_));
+  clients.emplace_back(online::CommandReader(url("tcp", a[3]), *key_));
+  clients.emplace_back(online::CommandReader(url("tcp", a[3]), read_key_file(dir / "other.key")));
+  std::atomic<bool> done{false};
+  std::vector<std::thread> readers;
+  for (Client& c : clients)
+    readers.emplace_back([&c, &done] {
+      while (!done) {
+        c.reader.read(std::chrono::milliseconds(20), [&](std::string_view l) { c.lines.push_back(nlohmann::json::parse(l)); });
+        c.up = c.reader.connected();
+      }
+    });
+  // The clients are connected and have greeted serve before the devices start.
+  const auto all_up = [&] { return std::all_of(clients.begin(), clients.end(), [](const Client& c) { return c.up.load(); }); };
+  for (int i = 0; i < 3000 && !all_up(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (!all_up()) {
+    done = true;
+    for (auto& t : readers) t.join();
+    FAIL() << "the commands clients did not connect";
+  }
+  const auto replay = run_cli("replay --recording " + (*dir_ / "r.h5").string() + " --emg " + url("tcp", a[0]) + " --hand-imu " +
+                              url("tcp", a[1]) + " --forearm-imu " + url("tcp", a[2]) + " --speed 1 --key " + key_path_.string());
+  ASSERT_EQ(replay.exit_code, 0) << replay.err;
+  const int exit = wait_child(serve, 60);
+  done = true;
+  for (auto& t : readers) t.join();
+  const std::string err = test::read_file(dir / "serve.err");
+  ASSERT_EQ(exit, 0) << err;
+  EXPECT_EQ(clients[0].lines.size(), 749u) << err;
+  EXPECT_EQ(clients[1].lines.size(), 749u) << err;
+  EXPECT_EQ(clients[0].reader.auth_counters().rejected(), 0u);
+  EXPECT_EQ(clients[0].reader.auth_counters().accepted, 749u);
+  // With another key, the challenge goes out and serve signs in that session, with its own key: nothing verifies.
+  EXPECT_EQ(clients[2].lines.size(), 0u);
+  EXPECT_GT(clients[2].reader.auth_counters().bad_tag, 700u);
 }
 
 // A version 1 frame (the envelope before sessions), as an old device's firmware sends it.

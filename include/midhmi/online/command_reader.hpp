@@ -18,7 +18,8 @@
 
 namespace midhmi::online {
 
-/// Reads the commands link's JSON lines from a URL, verified with its key when given.
+/// Reads the commands link's JSON lines from a URL, verified with its key
+/// when given. One thread uses a reader (its read() and the rest).
 class CommandReader {
  public:
   /// Opens `url` (a TCP client keeps reconnecting; midhmi::Error naming the
@@ -36,6 +37,9 @@ class CommandReader {
   /// discarded: the next connection starts at a line's beginning. Returns
   /// false once a file source has been read to its end.
   bool read(std::chrono::milliseconds timeout, const std::function<void(std::string_view)>& line);
+  /// Whether the link is up now (a TCP link with a key: and serve has been
+  /// sent this connection's challenge, so that the next command is signed for it).
+  bool connected() const noexcept;
   /// The verifier's counters (all zero without a key).
   drivers::auth::VerifierCounters auth_counters() const;
   /// The source's URL.
