@@ -10,7 +10,7 @@ set -euo pipefail
 seconds=${1:-3600}
 speed=${2:-1}
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-bin="$root/build/tests/test_cli"
+bin="$root/build/tests/test_soak"
 [[ -x "$bin" ]] || { echo "soak.sh: no $bin: build first (cmake --build build)" >&2; exit 2; }
 out=$(mktemp --suffix=.json)
 trap 'rm -f "$out"' EXIT

@@ -36,9 +36,14 @@ foreach(module IN LISTS MIDHMI_TEST_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/extra.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/extra.cmake)
   endif()
+  # The soak test measures serve's latency over a minute: nothing else runs beside it.
+  set(serial)
+  if(module STREQUAL "soak")
+    set(serial RUN_SERIAL TRUE)
+  endif()
   gtest_discover_tests(test_${module} DISCOVERY_MODE PRE_TEST
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-    PROPERTIES LABELS ${module})
+    PROPERTIES LABELS ${module} ${serial})
 endforeach()
 
 # One version everywhere: the CLI says the CMake project's (the CMake
