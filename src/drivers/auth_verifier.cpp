@@ -177,11 +177,15 @@ struct Verifier::Impl {
     }
     const HmacSha256* mac = &hmac;
     if (!same) {
-      try {
-        candidate.rekey(session_key(psk, h.session).bytes());
-      } catch (...) {  // libsodium failed to start: nothing verifies
-        ++bad_tag;
-        return false;
+      // The candidate keeps its session's key: a flood in one forged session costs one derivation.
+      if (candidate_session != h.session) {
+        try {
+          candidate.rekey(session_key(psk, h.session).bytes());
+          candidate_session = h.session;
+        } catch (...) {  // libsodium failed to start: nothing verifies
+          ++bad_tag;
+          return false;
+        }
       }
       mac = &candidate;
     }
@@ -199,6 +203,7 @@ struct Verifier::Impl {
     const Header h = read_header(frame.first<kHeaderSize>());
     if (switch_session) {
       std::swap(hmac, candidate);
+      candidate_session = session;  // the candidate now holds the old session's key
       session = h.session;
       window = AntiReplayWindow(options.replay_window);
       switch_session = false;
@@ -216,6 +221,7 @@ struct Verifier::Impl {
     if (id == 0) throw ConfigError("authenticated framing: session id 0");
     hmac.rekey(session_key(psk, id).bytes());
     session = id;
+    if (candidate_session == id) candidate_session = 0;
     window = AntiReplayWindow(options.replay_window);
     any_accepted = false;
     return Challenge{options.link, options.content, id}.encode();
@@ -234,6 +240,7 @@ struct Verifier::Impl {
   LinkKey psk;                // the link's pre-shared key, from which each session's key is derived
   HmacSha256 hmac;            // under the present session's key
   HmacSha256 candidate;       // under the key of a session a frame announces, until it verifies
+  std::uint64_t candidate_session = 0;  // whose key the candidate holds (0: the pre-shared key's)
   std::uint64_t session = 0;  // the present session (0: none yet)
   bool switch_session = false;  // the frame judge() passed begins a new announced session
   bool any_accepted = false;    // since the link (challenged: the session) began
