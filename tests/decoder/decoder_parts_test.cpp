@@ -152,6 +152,23 @@ TEST(ClockMap, LearnsOffsetAndDriftThroughJitteredDelays) {
   EXPECT_EQ(fresh.to_session(3.5), 3.5);
 }
 
+TEST(ClockMap, ABurstOfDelayedArrivalsAtTheStartDoesNotSqueezeTime) {
+  // A sender descheduled at the start: its first 200 ms of frames arrive at
+  // once, 200 ms late, then every frame on time (2 ms delay) for 3 s.
+  ClockMap map;
+  for (int k = 0; k < 50; ++k) map.observe(k * 0.004, 10.2 + 0.002);
+  double worst = 0;
+  for (int k = 50; k < 800; ++k) {
+    const double device = k * 0.004;
+    map.observe(device, 10.0 + device + 0.002);
+    if (k > 500) worst = std::max(worst, std::abs(map.to_session(device) - (10.0 + device)));
+  }
+  EXPECT_LE(std::abs(map.drift()), 1e-3 + 1e-12);  // the rate stays a clock's
+  EXPECT_LT(worst, 0.02);                  // and the times are the true ones within 20 ms after 2 s
+  // Session time runs at the device's rate: 1 s of device time is 1 s here.
+  EXPECT_NEAR(map.to_session(3.0) - map.to_session(2.0), 1.0, 2e-3);
+}
+
 TEST(ProbabilityAverage, MeansTheLastWindowsAndStartsAfresh) {
   ProbabilityAverage avg(2, 3);
   Eigen::VectorXf a(2), b(2);

@@ -5,7 +5,12 @@
 // receive time, so the estimate follows the lower envelope of
 // host - device: an exponentially weighted least-squares line fitted to
 // the pairs that are not later than the current line by more than
-// `jitter_s` (the others are delayed packets).
+// `jitter_s` (the others are delayed packets). Its slope stays within
+// `max_drift` of 1: quartz clocks agree to a few hundred ppm, so a steeper
+// or flatter line is a burst of delayed arrivals (a sender or a receiver
+// descheduled on a loaded machine), which would otherwise squeeze the
+// session's time and reject every later, timely pair as delayed.
+#include <algorithm>
 #include <cmath>
 
 namespace midhmi::decoder {
@@ -17,6 +22,7 @@ class ClockMap {
   struct Params {
     double time_constant_s = 30.0;  ///< how fast old pairs are forgotten
     double jitter_s = 0.005;        ///< pairs later than the line by more are delay outliers
+    double max_drift = 1e-3;        ///< s/s: the most the fitted rate may differ from 1
   };
 
   ClockMap() : ClockMap(Params{}) {}
@@ -44,8 +50,8 @@ class ClockMap {
     ++n_;
     const double det = sw_ * sxx_ - sx_ * sx_;
     if (n_ >= 2 && det > 1e-12 * sw_ * sw_) {
-      slope_ = (sw_ * sxy_ - sx_ * sy_) / det;
-      offset_ = (sy_ - slope_ * sx_) / sw_;
+      slope_ = std::clamp((sw_ * sxy_ - sx_ * sy_) / det, 1.0 - p_.max_drift, 1.0 + p_.max_drift);
+      offset_ = (sy_ - slope_ * sx_) / sw_;  // the least-squares offset for that slope
     } else {
       slope_ = 1.0;
       offset_ = (sy_ - sx_) / sw_;
