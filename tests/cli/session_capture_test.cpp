@@ -58,11 +58,17 @@ Served finish(const Child& serve, const TempDir& dir, const std::string& name, c
   return r;
 }
 
-// Sends `bytes` as a new connection to `port` would, after reading the
-// challenge (an attacker on the network sees it); returns that challenge's session.
-std::uint64_t resend(int port, const Bytes& bytes) {
-  const int s = connect_loopback(port, 500);
-  EXPECT_GE(s, 0);
+// Reads what serve sends on `s` until it closes its end of the connection
+// (it has read and judged everything sent before), or 10 s pass.
+void wait_until_closed(int s) {
+  for (pollfd p{s, POLLIN, 0}; ::poll(&p, 1, 10000) > 0;) {
+    std::uint8_t drain[256];
+    if (::recv(s, drain, sizeof drain, 0) <= 0) break;
+  }
+}
+
+// The session of the challenge serve sends first on `s` (0 when none comes in 5 s).
+std::uint64_t read_challenge(int s) {
   std::uint8_t c[auth::Challenge::kSize];
   std::size_t got = 0;
   for (pollfd p{s, POLLIN, 0}; got < sizeof c && ::poll(&p, 1, 5000) > 0;) {
@@ -70,20 +76,32 @@ std::uint64_t resend(int port, const Bytes& bytes) {
     if (n <= 0) break;
     got += std::size_t(n);
   }
-  EXPECT_EQ(got, sizeof c) << "serve sent no challenge";
+  return got == sizeof c ? auth::Challenge::decode(c).session : 0;
+}
+
+// Sends `bytes` as a new connection to `port` would, after reading the
+// challenge (an attacker on the network sees it); returns that challenge's session.
+std::uint64_t resend(int port, const Bytes& bytes) {
+  const int s = connect_loopback(port, 500);
+  EXPECT_GE(s, 0);
+  const std::uint64_t session = read_challenge(s);
+  EXPECT_NE(session, 0u) << "serve sent no challenge";
   for (std::size_t done = 0; done < bytes.size();) {
     const ssize_t n = ::send(s, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL);
     if (n <= 0) break;
     done += std::size_t(n);
   }
   ::shutdown(s, SHUT_WR);
-  // Until serve has read it all and closed its side (or closed the connection early).
-  for (pollfd p{s, POLLIN, 0}; ::poll(&p, 1, 10000) > 0;) {
-    std::uint8_t drain[256];
-    if (::recv(s, drain, sizeof drain, 0) <= 0) break;
-  }
+  wait_until_closed(s);
   ::close(s);
-  return got == sizeof c ? auth::Challenge::decode(c).session : 0;
+  return session;
+}
+
+// replay of `recording` to the three ports of `scheme`, with `key`.
+CliResult replay_to(const std::filesystem::path& recording, const char* scheme, const std::vector<int>& ports, const std::string& speed,
+                    const std::filesystem::path& key) {
+  return run_cli("replay --recording " + recording.string() + " --emg " + url(scheme, ports[0]) + " --hand-imu " + url(scheme, ports[1]) +
+                 " --forearm-imu " + url(scheme, ports[2]) + " --speed " + speed + " --key " + key.string());
 }
 
 class SessionCapture : public ::testing::Test {
@@ -114,8 +132,7 @@ TEST_F(SessionCapture, ATcpSessionCapturedAndSentToANewServeDecodesNothing) {
   const Child serve_a = start_serve("tcp-listen", a, key_path_, dir, "a", {});
   const ChildGuard guard_a{serve_a};
   FaultRelay re(FaultRelay::Protocol::tcp, a[0]), rh(FaultRelay::Protocol::tcp, a[1]), rf(FaultRelay::Protocol::tcp, a[2]);
-  const auto replay = run_cli("replay --recording " + (*dir_ / "r.h5").string() + " --emg " + url("tcp", re.port()) + " --hand-imu " +
-                              url("tcp", rh.port()) + " --forearm-imu " + url("tcp", rf.port()) + " --speed 0 --key " + key_path_.string());
+  const auto replay = replay_to(*dir_ / "r.h5", "tcp", {re.port(), rh.port(), rf.port()}, "0", key_path_);
   ASSERT_EQ(replay.exit_code, 0) << replay.err;
   const Served genuine = finish(serve_a, dir, "a", *key_);
   ASSERT_EQ(genuine.exit, 0) << genuine.err;
@@ -167,17 +184,11 @@ TEST_F(SessionCapture, TheCapturedSessionWithTheNewSessionIdWrittenInFailsItsTag
   const ChildGuard guard_b{serve_b};
   const int s = connect_loopback(b[0], 500);
   ASSERT_GE(s, 0);
-  std::uint8_t c[auth::Challenge::kSize];
-  std::size_t got = 0;
-  for (pollfd p{s, POLLIN, 0}; got < sizeof c && ::poll(&p, 1, 5000) > 0;) {
-    const ssize_t n = ::recv(s, c + got, sizeof c - got, 0);
-    if (n <= 0) break;
-    got += std::size_t(n);
-  }
-  ASSERT_EQ(got, sizeof c);
+  const std::uint64_t session = read_challenge(s);
+  ASSERT_NE(session, 0u);
   Bytes relabelled = re.captured();
   for (std::size_t at = 0; at + auth::kHeaderSize <= relabelled.size();) {
-    drivers::store_u64(relabelled.data() + at + 12, auth::Challenge::decode(c).session);
+    drivers::store_u64(relabelled.data() + at + 12, session);
     at += auth::kOverhead + drivers::load_u16(relabelled.data() + at + 6);
   }
   for (std::size_t done = 0; done < relabelled.size();) {  // until serve closes the connection
@@ -186,10 +197,7 @@ TEST_F(SessionCapture, TheCapturedSessionWithTheNewSessionIdWrittenInFailsItsTag
     done += std::size_t(n);
   }
   ::shutdown(s, SHUT_WR);
-  for (pollfd p{s, POLLIN, 0}; ::poll(&p, 1, 10000) > 0;) {
-    std::uint8_t drain[256];
-    if (::recv(s, drain, sizeof drain, 0) <= 0) break;
-  }
+  wait_until_closed(s);
   ::kill(serve_b.pid, SIGTERM);
   const Served r = finish(serve_b, dir, "b", *key_);
   ::close(s);
@@ -208,8 +216,7 @@ TEST_F(SessionCapture, AUdpSessionSentAgainAfterTheFreshnessBoundDecodesNothing)
   const ChildGuard guard_a{serve_a};
   for (int port : a) ASSERT_TRUE(wait_udp_bound(port)) << "serve did not bind udp port " << port;
   FaultRelay re(FaultRelay::Protocol::udp, a[0]), rh(FaultRelay::Protocol::udp, a[1]), rf(FaultRelay::Protocol::udp, a[2]);
-  const auto replay = run_cli("replay --recording " + (*dir_ / "r.h5").string() + " --emg " + url("udp", re.port()) + " --hand-imu " +
-                              url("udp", rh.port()) + " --forearm-imu " + url("udp", rf.port()) + " --speed 1 --key " + key_path_.string());
+  const auto replay = replay_to(*dir_ / "r.h5", "udp", {re.port(), rh.port(), rf.port()}, "1", key_path_);
   ASSERT_EQ(replay.exit_code, 0) << replay.err;
   const Served genuine = finish(serve_a, dir, "a", *key_);
   ASSERT_EQ(genuine.exit, 0) << genuine.err;
@@ -332,10 +339,7 @@ TEST_F(SessionCapture, ASenderWithoutSessionsIsToldSoByName) {
   ASSERT_GE(s, 0);
   EXPECT_EQ(::send(s, frames.data(), frames.size(), MSG_NOSIGNAL), ssize_t(frames.size()));
   ::shutdown(s, SHUT_WR);
-  for (pollfd p{s, POLLIN, 0}; ::poll(&p, 1, 10000) > 0;) {  // serve's challenge, then its end of the connection
-    std::uint8_t drain[256];
-    if (::recv(s, drain, sizeof drain, 0) <= 0) break;
-  }
+  wait_until_closed(s);  // serve's challenge, then its end of the connection
   ::kill(serve.pid, SIGTERM);
   const Served r = finish(serve, dir, "old", *key_);
   ::close(s);

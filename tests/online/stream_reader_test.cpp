@@ -204,6 +204,50 @@ std::vector<std::uint8_t> shift_lpbus(const std::vector<std::uint8_t>& bytes, st
   return out;
 }
 
+// What offline decoding of `r` gives, with the IMU samples as LP-BUS carries
+// them (float32 in its own units on 2.5 ms ticks).
+std::vector<DecoderOutput> playback(const io::Recording& r) {
+  io::Recording ticked = r;
+  ticked.imu_hand = as_lpbus_delivers(*r.imu_hand);
+  ticked.imu_forearm = as_lpbus_delivers(*r.imu_forearm);
+  Decoder offline = Decoder::from_file(kModel);
+  std::vector<DecoderOutput> expected;
+  play_recording(offline, ticked, [&](const DecoderOutput& o) { expected.push_back(o); });
+  return expected;
+}
+
+// A live session on the devices' clock over dir/emg.bin, hand.bin and forearm.bin.
+struct LiveRun {
+  std::vector<DecoderOutput> outputs;
+  std::vector<CommandContext> contexts;
+  SessionStatus status;
+  std::vector<std::string> messages;
+};
+LiveRun decode_live(const test::TempDir& dir) {
+  Decoder live = Decoder::from_file(kModel);
+  SessionOptions so;
+  so.device_clock = true;
+  so.merge_wait_s = 5;  // a reader that starts late is waited for
+  Session s(live, so);
+  LiveRun run;
+  CallbackSink sink([&](const DecoderOutput& o, const CommandContext& c) {
+    run.outputs.push_back(o);
+    run.contexts.push_back(c);
+  });
+  s.add_sink(sink);
+  ReaderConfig c = s.reader_config();
+  c.lpbus_config = drivers::lpbus::Config::parse("0x00041806");
+  s.add_stream(StreamRole::emg, "file://" + (dir.path() / "emg.bin").string(), c);
+  s.add_stream(StreamRole::hand, "file://" + (dir.path() / "hand.bin").string(), c);
+  s.add_stream(StreamRole::forearm, "file://" + (dir.path() / "forearm.bin").string(), c);
+  s.start();
+  EXPECT_EQ(s.run(RunLimits{.duration_s = 20}), RunEnd::streams_ended);
+  s.finish();
+  run.status = s.status();
+  run.messages = s.take_messages();
+  return run;
+}
+
 TEST(Session, ADeviceClockThatJumpsIsFoldedOutCountedAndDecodesAsWithoutTheJump) {
   test::TempDir dir("online-clock-jump");
   const io::Recording r = test::small_recording(1.5, 5);
@@ -214,29 +258,9 @@ TEST(Session, ADeviceClockThatJumpsIsFoldedOutCountedAndDecodesAsWithoutTheJump)
   const auto hand = frames_of(drivers::lpbus_frames(*r.imu_hand, "hand"));
   write_bytes(dir.path() / "hand.bin", shift_lpbus(shift_lpbus(hand, 240, 2000), 400, -1200));
   write_bytes(dir.path() / "forearm.bin", frames_of(drivers::lpbus_frames(*r.imu_forearm, "forearm")));
-  io::Recording ticked = r;
-  ticked.imu_hand = as_lpbus_delivers(*r.imu_hand);
-  ticked.imu_forearm = as_lpbus_delivers(*r.imu_forearm);
-  Decoder offline = Decoder::from_file(kModel);
-  std::vector<DecoderOutput> expected;
-  play_recording(offline, ticked, [&](const DecoderOutput& o) { expected.push_back(o); });
-
-  Decoder live = Decoder::from_file(kModel);
-  SessionOptions so;
-  so.device_clock = true;
-  so.merge_wait_s = 5;
-  Session s(live, so);
-  std::vector<DecoderOutput> got;
-  CallbackSink sink([&](const DecoderOutput& o, const CommandContext&) { got.push_back(o); });
-  s.add_sink(sink);
-  ReaderConfig c = s.reader_config();
-  c.lpbus_config = drivers::lpbus::Config::parse("0x00041806");
-  s.add_stream(StreamRole::emg, "file://" + (dir.path() / "emg.bin").string(), c);
-  s.add_stream(StreamRole::hand, "file://" + (dir.path() / "hand.bin").string(), c);
-  s.add_stream(StreamRole::forearm, "file://" + (dir.path() / "forearm.bin").string(), c);
-  s.start();
-  EXPECT_EQ(s.run(RunLimits{.duration_s = 20}), RunEnd::streams_ended);
-  s.finish();
+  const std::vector<DecoderOutput> expected = playback(r);
+  const LiveRun run = decode_live(dir);
+  const std::vector<DecoderOutput>& got = run.outputs;
   // Every window on one time line, as without the jumps: none mixes the clock before a jump with the clock after it.
   ASSERT_EQ(got.size(), expected.size());
   for (std::size_t i = 0; i < got.size(); ++i) {
@@ -245,13 +269,13 @@ TEST(Session, ADeviceClockThatJumpsIsFoldedOutCountedAndDecodesAsWithoutTheJump)
     EXPECT_TRUE((got[i].probabilities.array() == expected[i].probabilities.array()).all()) << "output " << i;
     EXPECT_EQ(got[i].hand_position, expected[i].hand_position) << "output " << i;
   }
-  const SessionStatus st = s.status();
+  const SessionStatus& st = run.status;
   EXPECT_EQ(st.streams[0].counters.clock_jumps, 2);
   EXPECT_EQ(st.streams[1].counters.clock_jumps, 2);
   EXPECT_EQ(st.streams[2].counters.clock_jumps, 0);
   EXPECT_EQ(st.streams[0].counters.samples, 3000);
   EXPECT_EQ(st.streams[1].counters.samples, 600);
-  const auto messages = s.take_messages();
+  const auto& messages = run.messages;
   EXPECT_TRUE(std::any_of(messages.begin(), messages.end(), [](const std::string& m) {
     return m.find("hand (") == 0 && m.find("the device's clock jumped by -3 s") != std::string::npos;
   })) << testing::PrintToString(messages);
@@ -266,33 +290,10 @@ TEST(Session, LiveStreamsOverFilesDecodeExactlyAsThePlayback) {
 
   // LP-BUS carries float32 values in its own units on 2.5 ms ticks: the
   // offline reference gets the IMU samples as the driver reads them back.
-  io::Recording ticked = r;
-  ticked.imu_hand = as_lpbus_delivers(*r.imu_hand);
-  ticked.imu_forearm = as_lpbus_delivers(*r.imu_forearm);
-  Decoder offline = Decoder::from_file(kModel);
-  std::vector<DecoderOutput> expected;
-  play_recording(offline, ticked, [&](const DecoderOutput& o) { expected.push_back(o); });
-
-  Decoder live = Decoder::from_file(kModel);
-  SessionOptions so;
-  so.device_clock = true;
-  so.merge_wait_s = 5;  // a reader that starts late is waited for
-  Session s(live, so);
-  std::vector<DecoderOutput> got;
-  std::vector<CommandContext> contexts;
-  CallbackSink sink([&](const DecoderOutput& o, const CommandContext& c) {
-    got.push_back(o);
-    contexts.push_back(c);
-  });
-  s.add_sink(sink);
-  ReaderConfig c = s.reader_config();
-  c.lpbus_config = drivers::lpbus::Config::parse("0x00041806");
-  s.add_stream(StreamRole::emg, "file://" + (dir.path() / "emg.bin").string(), c);
-  s.add_stream(StreamRole::hand, "file://" + (dir.path() / "hand.bin").string(), c);
-  s.add_stream(StreamRole::forearm, "file://" + (dir.path() / "forearm.bin").string(), c);
-  s.start();
-  EXPECT_EQ(s.run(RunLimits{.duration_s = 20}), RunEnd::streams_ended);
-  s.finish();
+  const std::vector<DecoderOutput> expected = playback(r);
+  const LiveRun run = decode_live(dir);
+  const std::vector<DecoderOutput>& got = run.outputs;
+  const std::vector<CommandContext>& contexts = run.contexts;
   ASSERT_EQ(got.size(), expected.size());
   for (std::size_t i = 0; i < got.size(); ++i) {
     ASSERT_EQ(got[i].window, expected[i].window) << "output " << i;
@@ -303,7 +304,7 @@ TEST(Session, LiveStreamsOverFilesDecodeExactlyAsThePlayback) {
     EXPECT_EQ(got[i].robot_orientation.wxyz(), expected[i].robot_orientation.wxyz()) << "output " << i;
     EXPECT_TRUE(contexts[i].latency_s.has_value()) << "live windows have a latency";
   }
-  const SessionStatus st = s.status();
+  const SessionStatus& st = run.status;
   EXPECT_EQ(st.windows, long(got.size()));
   ASSERT_EQ(st.streams.size(), 3u);
   EXPECT_EQ(st.streams[0].counters.samples, 3000);
