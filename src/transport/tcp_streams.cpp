@@ -242,7 +242,9 @@ bool deliver(int fd, OutgoingQueue& queue, std::size_t queue_limit, std::span<co
 class TcpClientSink final : public ByteSink {
  public:
   TcpClientSink(const Endpoint& e, const SinkOptions& o, std::size_t queue)
-      : e_(e), options_(o), queue_(queue), conn_(e, kSendTimeout, queue > 0), pending_(queue), greeting_(SinkOptions{}) {}
+      : e_(e), options_(o), queue_(queue), conn_(e, kSendTimeout, queue > 0), pending_(queue), greeting_(SinkOptions{}) {
+    if (options_.sessions) early_.reserve(queue_);  // what waits for a greeting never allocates
+  }
   ~TcpClientSink() override {
     if (conn_.connected()) discard_unread(conn_.fd());
   }
