@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/number_format.hpp"
 #include "midhmi/io/csv.hpp"
 
 namespace midhmi::io {
@@ -87,9 +88,11 @@ Recording import_csv(const std::vector<std::filesystem::path>& files, const CsvI
       // Runs of equal labels become intervals.
       for (std::size_t k = 0; k < table.rows(); ++k) {
         const double v = table.value(k, lc);
-        if (v != std::floor(v) || v < 0)
+        // A gesture index names a class; more than kMaxGestureIndex + 1 classes is no sEMG data set (and,
+        // without names given, each would get a generated name).
+        if (v != std::floor(v) || v < 0 || v > kMaxGestureIndex)
           throw InputError(table.source() + ":" + std::to_string(table.line_of(k)) + ": column '" + *o.label_column + "': " +
-                           std::to_string(v) + " is not a gesture index (0, 1, 2, ...)");
+                           format_number(v) + " is not a gesture index (0, 1, 2, ... " + std::to_string(kMaxGestureIndex) + ")");
         const int g = int(v);
         if (!o.names.empty() && g >= int(o.names.size()))
           throw InputError(table.source() + ":" + std::to_string(table.line_of(k)) + ": column '" + *o.label_column +

@@ -107,7 +107,17 @@ TEST(CsvImport, BadFieldsAreNamed) {
   o.rate_hz = 100;
   o.label_column = "g";
   const std::string not_a_gesture = test::thrown_message([&] { import_csv({dir / "s.csv"}, o); });
-  EXPECT_NE(not_a_gesture.find("s.csv:3: column 'g': 1.500000 is not a gesture index"), std::string::npos) << not_a_gesture;
+  EXPECT_NE(not_a_gesture.find("s.csv:3: column 'g': 1.5 is not a gesture index"), std::string::npos) << not_a_gesture;
+  // Found by fuzzing: an index beyond int's range (undefined behaviour before) and one that would
+  // have named 885 million generated classes (out of memory) are refused by line and column.
+  for (const char* huge : {"8732732717", "885035032", "1024"}) {
+    test::write_file(dir / "h.csv", std::string("emg_0,g\n1,0\n2,") + huge + "\n");
+    const std::string m = test::thrown_message([&] { import_csv({dir / "h.csv"}, o); });
+    EXPECT_NE(m.find("h.csv:3: column 'g': "), std::string::npos) << huge << ": " << m;
+    EXPECT_NE(m.find("is not a gesture index (0, 1, 2, ... 1023)"), std::string::npos) << huge << ": " << m;
+  }
+  test::write_file(dir / "h.csv", "emg_0,g\n1,0\n2,1023\n");
+  EXPECT_EQ(import_csv({dir / "h.csv"}, o).labels->names.size(), 1024u);  // the largest index still imports
   o.label_column.reset();
   o.emg_columns = {"emg_9"};
   const std::string no_such_column = test::thrown_message([&] { import_csv({dir / "s.csv"}, o); });

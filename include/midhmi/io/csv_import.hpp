@@ -14,13 +14,16 @@
 
 namespace midhmi::io {
 
+/// The largest gesture index a label column may hold (1024 classes).
+inline constexpr int kMaxGestureIndex = 1023;
+
 /// Which columns hold what, at what rate, and the session's description.
 struct CsvImportOptions {
   double rate_hz = 0;                    ///< required
   std::vector<std::string> emg_columns;  ///< by name; empty: every column starting with emg_prefix
   std::string emg_prefix = "emg";  ///< emg_columns' default: every column whose name starts with this
   std::optional<std::string> time_column;   ///< seconds; absent: t = k / rate_hz
-  std::optional<std::string> label_column;  ///< per-row gesture index (integers); or:
+  std::optional<std::string> label_column;  ///< per-row gesture index (integers 0 .. kMaxGestureIndex); or:
   std::vector<std::string> file_labels;     ///< one gesture name per file (with `names`)
   std::vector<std::string> names;           ///< the gesture names; default: the file labels in order of appearance
   std::optional<std::string> force_column;  ///< newtons
