@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "input_files.hpp"
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/statistics.hpp"
 #include "midhmi/io/recording_check.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi/train/train_model.hpp"
@@ -22,16 +23,7 @@ namespace {
 
 struct Cell {
   std::vector<double> values;
-  std::string text() const {
-    if (values.empty()) return "-";
-    double mean = 0, sq = 0;
-    for (double v : values) mean += v / double(values.size());
-    for (double v : values) sq += (v - mean) * (v - mean);
-    const double sd = values.size() > 1 ? std::sqrt(sq / double(values.size() - 1)) : 0.0;
-    char b[64];
-    std::snprintf(b, sizeof b, "%.3f ± %.3f", mean, sd);
-    return b;
-  }
+  std::string text() const { return mean_sd(values).text(3); }
 };
 
 }  // namespace

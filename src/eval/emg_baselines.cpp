@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/statistics.hpp"
 #include "midhmi/io/myo_dataset.hpp"
 #include "midhmi/train/baselines.hpp"
 #include "midhmi/train/per_recording.hpp"
@@ -88,12 +89,7 @@ std::string baseline_table(const std::vector<BaselineResult>& results, const std
     std::size_t n = 0;
     for (const auto& s : sessions) {
       const auto& v = acc[clf][s];
-      double mean = 0, sd = 0;
-      for (double a : v) mean += a / double(v.size());
-      for (double a : v) sd += (a - mean) * (a - mean) / double(v.size() > 1 ? v.size() - 1 : 1);
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.1f ± %.1f %%", 100 * mean, 100 * std::sqrt(sd));
-      os << buf << " | ";
+      os << mean_sd(v).text(1, 100) << " % | ";
       n = v.size();
     }
     os << n << " |\n";

@@ -14,19 +14,6 @@
 namespace midhmi::eval {
 namespace {
 
-Spread spread(const std::vector<double>& v) {
-  Spread s;
-  s.n = long(v.size());
-  if (v.empty()) return s;
-  for (double x : v) s.mean += x / double(v.size());
-  if (v.size() > 1) {
-    double ss = 0;
-    for (double x : v) ss += (x - s.mean) * (x - s.mean);
-    s.sd = std::sqrt(ss / double(v.size() - 1));
-  }
-  return s;
-}
-
 // The figures of one session's metrics, by name; absent when the session
 // has nothing to score them on (no force sensor, no pose).
 std::map<std::string, double> figures_of(const DecodeMetrics& m) {
@@ -62,13 +49,6 @@ std::map<std::string, double> figures_of(const DecodeMetrics& m) {
   return f;
 }
 
-std::string pm(const Spread& s, double scale, const char* fmt) {
-  if (s.n == 0) return "-";
-  char a[32], b[32];
-  std::snprintf(a, sizeof a, fmt, scale * s.mean);
-  std::snprintf(b, sizeof b, fmt, scale * s.sd);
-  return std::string(a) + " ± " + b;
-}
 
 }  // namespace
 
@@ -142,9 +122,9 @@ OnlineEvaluation evaluate_online(const std::filesystem::path& model, const Onlin
       for (const auto& [g, fit] : sc.metrics.force)
         if (fit.windows > 1) estimate[g].push_back(fit.r2);
     }
-    for (const auto& [k, x] : values) s.figures[k] = spread(x);
-    for (const auto& [g, x] : grip) s.grip_r2[g] = spread(x);
-    for (const auto& [g, x] : estimate) s.estimate_r2[g] = spread(x);
+    for (const auto& [k, x] : values) s.figures[k] = mean_sd(x);
+    for (const auto& [g, x] : grip) s.grip_r2[g] = mean_sd(x);
+    for (const auto& [g, x] : estimate) s.estimate_r2[g] = mean_sd(x);
     e.summaries.push_back(std::move(s));
   }
   return e;
@@ -206,15 +186,15 @@ std::string OnlineEvaluation::markdown() const {
   md += " |\n|---";
   for (std::size_t i = 0; i < summaries.size(); ++i) md += "|---:";
   md += "|\n";
-  const auto fig = [](const std::string& k, double scale, const char* fmt) {
-    return [k, scale, fmt](const VariantSummary& s) {
+  const auto fig = [](const std::string& k, double scale, int decimals) {
+    return [k, scale, decimals](const VariantSummary& s) {
       const auto it = s.figures.find(k);
-      return it == s.figures.end() ? std::string("-") : pm(it->second, scale, fmt);
+      return it == s.figures.end() ? std::string("-") : it->second.text(decimals, scale);
     };
   };
-  row("gesture CA, arg-max (%)", fig("CA_argmax", 100, "%.1f"));
-  row("gesture CA, debounced (%)", fig("CA", 100, "%.1f"));
-  row("grasp success, per session (%)", fig("grasp_success", 100, "%.1f"));
+  row("gesture CA, arg-max (%)", fig("CA_argmax", 100, 1));
+  row("gesture CA, debounced (%)", fig("CA", 100, 1));
+  row("grasp success, per session (%)", fig("grasp_success", 100, 1));
   for (const auto& c : classes) {
     if (is_rest_class(c)) continue;
     row("grasp success " + c, [&](const VariantSummary& s) {
@@ -225,26 +205,26 @@ std::string OnlineEvaluation::markdown() const {
       return std::string(b);
     });
   }
-  row("grip command R2, grasps", fig("grip_R2", 1, "%.2f"));
-  row("MCF-Net estimate R2, same windows", fig("estimate_R2", 1, "%.2f"));
+  row("grip command R2, grasps", fig("grip_R2", 1, 2));
+  row("MCF-Net estimate R2, same windows", fig("estimate_R2", 1, 2));
   for (const auto& c : classes) {
     if (is_rest_class(c)) continue;
     row("grip command R2 " + c + " (estimate)", [&](const VariantSummary& s) {
       const auto g = s.grip_r2.find(c), e = s.estimate_r2.find(c);
       if (g == s.grip_r2.end()) return std::string("-");
-      return pm(g->second, 1, "%.2f") + (e == s.estimate_r2.end() ? "" : " (" + pm(e->second, 1, "%.2f") + ")");
+      return g->second.text(2) + (e == s.estimate_r2.end() ? "" : " (" + e->second.text(2) + ")");
     });
   }
-  row("grip command RMSE, grasps (N)", fig("grip_RMSE_N", 1, "%.2f"));
-  row("MCF-Net estimate RMSE (N)", fig("estimate_RMSE_N", 1, "%.2f"));
-  row("grip command R2, every window", fig("grip_session_R2", 1, "%.2f"));
-  row("grip changes while held (per s)", fig("grip_changes_per_s", 1, "%.1f"));
-  row("grip jerk while held (N/s³)", fig("grip_jerk_rms", 1, "%.0f"));
-  row("target jerk while held (m/s³)", fig("target_jerk_rms", 1, "%.1f"));
-  row("hand position RMSE (cm)", fig("hand_rmse_m", 100, "%.1f"));
-  row("position target RMSE (cm)", fig("target_rmse_m", 100, "%.1f"));
-  row("hand drift (cm/min)", fig("hand_drift_m_per_min", 100, "%.1f"));
-  row("target drift (cm/min)", fig("target_drift_m_per_min", 100, "%.1f"));
+  row("grip command RMSE, grasps (N)", fig("grip_RMSE_N", 1, 2));
+  row("MCF-Net estimate RMSE (N)", fig("estimate_RMSE_N", 1, 2));
+  row("grip command R2, every window", fig("grip_session_R2", 1, 2));
+  row("grip changes while held (per s)", fig("grip_changes_per_s", 1, 1));
+  row("grip jerk while held (N/s³)", fig("grip_jerk_rms", 1, 0));
+  row("target jerk while held (m/s³)", fig("target_jerk_rms", 1, 1));
+  row("hand position RMSE (cm)", fig("hand_rmse_m", 100, 1));
+  row("position target RMSE (cm)", fig("target_rmse_m", 100, 1));
+  row("hand drift (cm/min)", fig("hand_drift_m_per_min", 100, 1));
+  row("target drift (cm/min)", fig("target_drift_m_per_min", 100, 1));
   return md;
 }
 

@@ -48,5 +48,27 @@ TEST(Percentile, InPlaceAgreesWithSortingOnManyValues) {
   }
 }
 
+TEST(MeanSd, SampleStandardDeviationAsPythonsStatistics) {
+  // statistics.mean and statistics.stdev of these: 5 and 2.138089935299395.
+  const std::vector<double> v = {2, 4, 4, 4, 5, 5, 7, 9};
+  const MeanSd s = mean_sd(v);
+  EXPECT_EQ(s.n, 8);
+  EXPECT_DOUBLE_EQ(s.mean, 5.0);
+  EXPECT_NEAR(s.sd, 2.138089935299395, 1e-15);
+  EXPECT_EQ(s.text(2), "5.00 ± 2.14");
+  // Scaled: a fraction as percent.
+  EXPECT_EQ(mean_sd(std::vector<double>{0.9, 0.95}).text(1, 100), "92.5 ± 3.5");
+}
+
+TEST(MeanSd, OneValueHasNoSpreadAndNoneSaysSo) {
+  const MeanSd one = mean_sd(std::vector<double>{0.25});
+  EXPECT_EQ(one.n, 1);
+  EXPECT_EQ(one.mean, 0.25);
+  EXPECT_EQ(one.sd, 0.0);
+  const MeanSd none = mean_sd(std::vector<double>{});
+  EXPECT_EQ(none.n, 0);
+  EXPECT_EQ(none.text(3), "-");
+}
+
 }  // namespace
 }  // namespace midhmi

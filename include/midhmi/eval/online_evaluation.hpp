@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "midhmi/core/statistics.hpp"
 #include "midhmi/decoder.hpp"
 #include "midhmi/eval/decode_metrics.hpp"
 #include "midhmi/sim/session_simulator.hpp"
@@ -48,10 +49,7 @@ struct SessionScore {
 };
 
 /// A figure over the sessions: mean, sample standard deviation, count.
-struct Spread {
-  double mean = 0, sd = 0;
-  long n = 0;
-};
+using Spread = MeanSd;
 
 /// The figures of one variant over the sessions.
 struct VariantSummary {
