@@ -3,7 +3,6 @@
 // or more ways (force policies, position estimators), every figure as
 // mean ± sd over the sessions (eval::evaluate_online).
 #include <iostream>
-#include <sstream>
 
 #include "args.hpp"
 #include "cli_util.hpp"
@@ -13,17 +12,6 @@
 #include "midhmi/models/default_model.hpp"
 
 namespace midhmi::cli {
-namespace {
-
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-}  // namespace
 
 int run_eval_online(int argc, char** argv) {
   Args args("eval-online",
@@ -54,10 +42,10 @@ int run_eval_online(int argc, char** argv) {
   o.first_subject = int(args.get_int("first-subject"));
   o.adapt_statistics = args.has("adapt-statistics");
   o.seeds.clear();
-  for (const auto& s : split_list(args.get("seeds"))) o.seeds.push_back(std::uint64_t(std::stoull(s)));
+  for (const auto& s : args.get_list("seeds")) o.seeds.push_back(std::uint64_t(std::stoull(s)));
   if (o.people < 1 || o.seeds.empty()) throw UsageError("--people must be at least 1 and --seeds name at least one seed");
   const DecoderOptions base = decoder_options(args);
-  std::vector<std::string> policies = split_list(args.get("force-policies")), estimators = split_list(args.get("estimators"));
+  std::vector<std::string> policies = args.get_list("force-policies"), estimators = args.get_list("estimators");
   if (policies.empty()) policies.push_back(std::string(decoder::to_string(base.force.policy)));
   if (estimators.empty()) estimators.push_back(std::string(to_string(base.pose_estimator)));
   for (const auto& p : policies)

@@ -5,13 +5,13 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
-#include <random>
 #include <thread>
 
 #include "args.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/random.hpp"
 #include "midhmi/drivers/recorded_frames.hpp"
 #include "midhmi/io/recording_check.hpp"
 #include "midhmi/io/recording_file.hpp"
@@ -157,8 +157,7 @@ int run_replay(int argc, char** argv) {
     if (!*drop_log) throw Error("cannot create --drop-log " + *p);
     *drop_log << "stream,index,first_t,send_t\n";
   }
-  std::mt19937_64 rng(std::uint64_t(args.get_int("seed")));
-  std::bernoulli_distribution lose(drop);
+  Rng rng(std::uint64_t(args.get_int("seed")));
 
   double t0 = INFINITY;
   for (const auto& o : out)
@@ -174,7 +173,7 @@ int run_replay(int argc, char** argv) {
     next->frames->next(f);
     if (speed > 0) std::this_thread::sleep_until(wall_start + std::chrono::duration_cast<Clock::duration>(
                                                                   std::chrono::duration<double>((f.send_t - t0) / speed)));
-    if (f.index >= 0 && drop > 0 && lose(rng)) {  // setup frames always go: without them nothing decodes
+    if (f.index >= 0 && drop > 0 && rng.uniform() < drop) {  // setup frames always go: without them nothing decodes
       ++next->dropped;
       if (drop_log) *drop_log << next->name << "," << f.index << "," << format_number(f.first_t) << "," << format_number(f.send_t) << "\n";
     } else {

@@ -259,8 +259,7 @@ DecodeMetrics decode_metrics(const io::Recording& r, const std::vector<DecodedWi
         m.target_drift_m_per_min = last_target_error.norm() / (t_last - t0) * 60.0;
       }
       for (double a : angles) m.orientation_error_deg += a / double(angles.size());
-      std::sort(angles.begin(), angles.end());
-      m.orientation_p95_deg = angles[std::min(angles.size() - 1, angles.size() * 95 / 100)];
+      m.orientation_p95_deg = percentile_in_place(angles, 0.95);
     }
   }
   return m;
