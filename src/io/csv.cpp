@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/number_format.hpp"
 
 namespace midhmi::io {
 namespace {
@@ -133,14 +134,13 @@ CsvWriter::CsvWriter(std::ostream& out, std::vector<std::string> header) : out_(
 }
 
 void CsvWriter::row(std::span<const double> values) {
-  char buf[32];
+  line_.clear();
   for (std::size_t c = 0; c < values.size(); ++c) {
-    auto [p, ec] = std::to_chars(buf, buf + sizeof buf, values[c], std::chars_format::general, 10);
-    (void)ec;
-    if (c) out_ << ',';
-    out_.write(buf, p - buf);
+    if (c) line_ += ',';
+    append_number(line_, values[c]);
   }
-  out_ << '\n';
+  line_ += '\n';
+  out_.write(line_.data(), std::streamsize(line_.size()));
 }
 
 }  // namespace midhmi::io

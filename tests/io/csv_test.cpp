@@ -51,9 +51,14 @@ TEST(CsvWriter, WritesHeaderAndRowsThatReadBack) {
   CsvWriter w(os, {"t", "px"});
   const double r1[] = {0.0025, -1.0 / 3.0};
   w.row(r1);
-  EXPECT_EQ(os.str(), "t,px\n0.0025,-0.3333333333\n");
+  const double r2[] = {1e-300, 6.02214076e23};
+  w.row(r2);
+  EXPECT_EQ(os.str(), "t,px\n0.0025,-0.3333333333333333\n1e-300,6.02214076e+23\n");
+  // Every value reads back to the same double, bit for bit.
   const auto t = CsvTable::parse(os.str(), "out");
-  EXPECT_NEAR(t.value(0, 1), -1.0 / 3.0, 1e-10);
+  EXPECT_EQ(t.value(0, 1), -1.0 / 3.0);
+  EXPECT_EQ(t.value(1, 0), 1e-300);
+  EXPECT_EQ(t.value(1, 1), 6.02214076e23);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 """The Decoder from Python: a recording decoded here gives `midhmi decode`'s
-CSV (the same columns, the same numbers at the CSV's 10 significant
-digits); blocks pushed through the session merge give exactly what a whole
+CSV (the same columns, the same numbers: the CSV's text reads back to the
+same doubles); blocks pushed through the session merge give exactly what a whole
 decode gives; pushes report admissions; bad arrays and options are errors
 that name them."""
 
@@ -20,19 +20,18 @@ def read_csv(path):
     return rows[0], rows[1:]
 
 
-def assert_equals_cli_csv(out, columns, path, units=0):
-    """`out` is the CSV at its precision: 10 significant digits (std::to_chars general, as %.10g), exactly, or
-    within `units` units of the 10th digit."""
+def assert_equals_cli_csv(out, columns, path, rtol=0.0):
+    """`out` is the CSV's numbers: its text is the shortest that reads back to the same double, so they are equal
+    exactly, or within `rtol` of the CSV's value (and 1e-15 absolute)."""
     header, rows = read_csv(path)
     assert header == columns
     assert list(out) == columns
     assert len(rows) == len(out["t"]) > 0
     for j, name in enumerate(header):
         for i, row in enumerate(rows):
-            ours, theirs = "%.10g" % out[name][i], row[j]
-            if ours != theirs:
-                unit = 10.0 ** (math.floor(math.log10(abs(float(theirs)))) - 9) if float(theirs) else 0.0
-                assert abs(out[name][i] - float(theirs)) <= units * unit, (name, i, ours, theirs)
+            theirs = float(row[j])
+            if out[name][i] != theirs and not (math.isnan(theirs) and math.isnan(out[name][i])):
+                assert rtol > 0 and abs(out[name][i] - theirs) <= rtol * abs(theirs) + 1e-15, (name, i, repr(out[name][i]), row[j])
 
 
 @pytest.mark.parametrize("which", ["myo", "armband"])
@@ -47,9 +46,9 @@ def test_decode_equals_the_command_line(which, estimator, myo_sessions, armband_
     assert d.columns == midhmi.output_columns(d.class_names)
     # The `midhmi` executable holds its own copy of the header-defined ZuptEkf
     # (its vtable is exported and interposes the library's), which differs in
-    # the last bits of a position now and then: a difference of 1e-17 m shows
-    # in the 10th digit of a delta_p of 1e-9 m. Everything else is exact.
-    assert_equals_cli_csv(out, d.columns, tmp_path / "cli.csv", units=0 if estimator == "soft-zupt" else 1)
+    # the last bits of a position now and then (differences of about 1e-17 m).
+    # Everything else is exact.
+    assert_equals_cli_csv(out, d.columns, tmp_path / "cli.csv", rtol=0.0 if estimator == "soft-zupt" else 1e-9)
     # A path decodes as the same recording, and decode starts a new session each time: bit for bit.
     again = d.decode(recording)
     for c in d.columns:
@@ -173,7 +172,7 @@ def test_options_are_the_decoder_options(myo_sessions, tmp_path):
     d = midhmi.Decoder.from_file(model, debounce_windows=6, force_policy="continuous", gesture_policy="debounce",
                                  q_offset=[1.0, 0, 0, 1.0])
     # The default estimator is the EKF: its last bits may differ, as above.
-    assert_equals_cli_csv(d.decode(recording), d.columns, tmp_path / "cli.csv", units=1)
+    assert_equals_cli_csv(d.decode(recording), d.columns, tmp_path / "cli.csv", rtol=1e-9)
 
 
 def test_the_decoder_describes_its_model():

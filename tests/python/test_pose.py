@@ -1,9 +1,9 @@
 """Hand pose over arrays: every detector and estimator gives what `midhmi
-pose` gives on the same samples (its CSV at 10 significant digits), and
+pose` gives on the same samples (its CSV, whose text reads back to the same
+doubles), and
 bad arrays are errors naming them."""
 
 import csv
-import math
 
 import numpy as np
 import pytest
@@ -59,11 +59,10 @@ def test_the_pose_equals_the_command_line(hand, detector, estimator, tmp_path):
     assert p[0]["valid"].all() and p[1]["valid"].all()
     for i, row in enumerate(rows[1:]):
         for j, text in enumerate(row):
-            if "%.10g" % ours[i, j] != text:
+            if ours[i, j] != float(text):
                 # As in test_decoder: `midhmi` runs its own copy of the header-defined ZuptEkf.
-                assert estimator == "ekf", (COLUMNS[j], i, ours[i, j], text)
-                unit = 10.0 ** (math.floor(math.log10(abs(float(text)))) - 9)
-                assert abs(ours[i, j] - float(text)) <= unit, (COLUMNS[j], i, ours[i, j], text)
+                assert estimator == "ekf", (COLUMNS[j], i, repr(ours[i, j]), text)
+                assert abs(ours[i, j] - float(text)) <= 1e-9 * abs(float(text)) + 1e-15, (COLUMNS[j], i, repr(ours[i, j]), text)
     if detector == "labels":
         assert np.array_equal(ours[:, 9], stationary[:len(ours)] > 0)
     est.reset()

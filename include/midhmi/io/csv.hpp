@@ -48,18 +48,20 @@ class CsvTable {
   std::vector<std::size_t> line_of_row_;
 };
 
-/// Writes a numeric CSV with a header; values with up to 10 significant digits.
+/// Writes a numeric CSV with a header; each value as the shortest text that
+/// reads back to the same double (core/number_format.hpp), so a CSV loses nothing.
 class CsvWriter {
  public:
   /// Writes the header to `out`, which must outlive the writer.
   CsvWriter(std::ostream& out, std::vector<std::string> header);
-  /// One row: cols() values (not checked), up to 10 significant digits.
+  /// One row: cols() values (not checked), each round-tripping exactly.
   void row(std::span<const double> values);
   std::size_t cols() const noexcept { return cols_; }  ///< columns of the header
 
  private:
   std::ostream& out_;
   std::size_t cols_;
+  std::string line_;  // one row's text, reused
 };
 
 }  // namespace midhmi::io
