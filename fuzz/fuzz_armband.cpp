@@ -6,14 +6,14 @@
 
 #include "fuzz_check.hpp"
 #include "midhmi/core/error.hpp"
-#include "midhmi/drivers/armband_decoder.hpp"
+#include "midhmi/drivers/armband_parser.hpp"
 #include "midhmi/drivers/crc32c.hpp"
 
 namespace ab = midhmi::drivers::armband;
 
 namespace {
 
-struct Record : ab::Decoder::Sink {
+struct Record : ab::Parser::Sink {
   std::vector<std::uint64_t> frames;  // stream id, sequence and the payload's CRC folded together
   double sum = 0;
   void on_frame(const ab::FrameView& f) override {
@@ -31,17 +31,17 @@ struct Record : ab::Decoder::Sink {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 3) return 0;
-  ab::DecoderOptions o;
+  ab::ParserOptions o;
   o.reorder_window = 1 + (data[0] & 7);
   o.max_streams = 1 + ((data[0] >> 3) & 3);
   o.max_payload = std::size_t{256} << ((data[0] >> 5) & 3);
   o.restart_gap = 64;
   const std::span<const std::uint8_t> sizes(data + 1, 2), stream(data + 3, size - 3);
   try {
-    ab::Decoder whole(o), pieces(o);
+    ab::Parser whole(o), pieces(o);
     Record a, b;
     midhmi::fuzz::feed_whole_and_in_pieces(stream, sizes, whole, a, pieces, b);
-    const ab::DecoderCounters ca = whole.counters(), cb = pieces.counters();
+    const ab::ParserCounters ca = whole.counters(), cb = pieces.counters();
     FUZZ_CHECK(static_cast<const midhmi::drivers::FrameCounters&>(ca) == static_cast<const midhmi::drivers::FrameCounters&>(cb));
     FUZZ_CHECK(static_cast<const midhmi::drivers::ReorderCounters&>(ca) == static_cast<const midhmi::drivers::ReorderCounters&>(cb));
     FUZZ_CHECK(a.frames == b.frames);

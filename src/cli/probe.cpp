@@ -18,7 +18,7 @@
 #include "commands.hpp"
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/number_format.hpp"
-#include "midhmi/drivers/armband_decoder.hpp"
+#include "midhmi/drivers/armband_parser.hpp"
 #include "midhmi/drivers/lpbus.hpp"
 #include "midhmi/drivers/myo.hpp"
 
@@ -178,9 +178,9 @@ std::string armband_column(drivers::armband::StreamKind kind, std::size_t channe
 
 int probe_armband(const std::vector<std::uint8_t>& bytes, long window) {
   namespace ab = drivers::armband;
-  ab::DecoderOptions options;
+  ab::ParserOptions options;
   options.reorder_window = static_cast<std::size_t>(window);
-  ab::Decoder decoder(options);
+  ab::Parser decoder(options);
   Table t;
   t.column(0, "timestamp_s");
   t.column(1, "stream");
@@ -200,7 +200,7 @@ int probe_armband(const std::vector<std::uint8_t>& bytes, long window) {
   };
   decoder.feed(bytes, on_frame);
   decoder.finish(on_frame);
-  const ab::DecoderCounters c = decoder.counters();
+  const ab::ParserCounters c = decoder.counters();
   std::cerr << "midhmi probe: armband: " << c.delivered << " frames delivered, " << c.lost << " lost, " << c.duplicates
             << " duplicates, " << c.reordered << " reordered, " << c.late << " late, " << c.restarts << " restarts, "
             << c.streams_dropped << " of untracked streams\n";

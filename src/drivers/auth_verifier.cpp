@@ -9,7 +9,7 @@
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/drivers/anti_replay_window.hpp"
-#include "midhmi/drivers/armband_decoder.hpp"
+#include "midhmi/drivers/armband_parser.hpp"
 #include "midhmi/drivers/frame_sync.hpp"
 #include "midhmi/drivers/lpbus.hpp"
 #include "midhmi/drivers/myo_bridge.hpp"
@@ -77,7 +77,7 @@ class JsonLineCounter final : public PlainCounter {
 std::unique_ptr<PlainCounter> plain_counter(Content content) {
   switch (content) {
     case Content::armband:
-      return std::make_unique<FramedPlainCounter<armband::Decoder::Framing>>(armband::Decoder::Framing{armband::DecoderOptions{}.max_payload});
+      return std::make_unique<FramedPlainCounter<armband::Parser::Framing>>(armband::Parser::Framing{armband::ParserOptions{}.max_payload});
     case Content::myo_bridge: return std::make_unique<FramedPlainCounter<myo::BridgeParser::Framing>>(myo::BridgeParser::Framing{});
     case Content::lpbus: return std::make_unique<FramedPlainCounter<lpbus::Parser::Framing>>(lpbus::Parser::Framing{lpbus::kDefaultMaxPayload});
     case Content::json_lines: return std::make_unique<JsonLineCounter>();

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "midhmi/core/error.hpp"
-#include "midhmi/drivers/armband_decoder.hpp"
+#include "midhmi/drivers/armband_parser.hpp"
 #include "midhmi/drivers/byte_order.hpp"
 #include "midhmi/drivers/crc32c.hpp"
 #include "stream_helpers.hpp"
@@ -72,7 +72,7 @@ TEST(ArmbandStream, DecodeHandWrittenFrame) {
   append(f, kPayload);
   const std::uint32_t crc = crc32c(f);
   for (int i = 0; i < 4; ++i) f.push_back(static_cast<std::uint8_t>(crc >> (8 * i)));
-  armband::Decoder d;
+  armband::Parser d;
   std::vector<std::vector<double>> rows;
   std::vector<double> times;
   d.feed(f, [&](const armband::FrameView& v) {

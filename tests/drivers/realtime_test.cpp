@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
-#include "midhmi/drivers/armband_decoder.hpp"
+#include "midhmi/drivers/armband_parser.hpp"
 #include "midhmi/drivers/auth_verifier.hpp"
 #include "midhmi/drivers/lpbus.hpp"
 #include "midhmi/drivers/myo_bridge.hpp"
@@ -59,7 +59,7 @@ TEST(Realtime, MyoBridgeAllocatesNothingPerFrame) {
   EXPECT_EQ(c.n, 2000u);
 }
 
-TEST(Realtime, ArmbandDecoderAllocatesNothingAfterAStreamsFirstFrame) {
+TEST(Realtime, ArmbandParserAllocatesNothingAfterAStreamsFirstFrame) {
   std::vector<Bytes> frames;
   for (std::uint32_t k = 0; k < 500; ++k) {
     armband::Header h;
@@ -71,7 +71,7 @@ TEST(Realtime, ArmbandDecoderAllocatesNothingAfterAStreamsFirstFrame) {
   }
   Bytes s;
   for (std::uint32_t k = 1; k + 1 < 500; k += 2) append(s, frames[k + 1]), append(s, frames[k]);  // swapped pairs
-  armband::Decoder d;
+  armband::Parser d;
   std::size_t n = 0;
   const auto count = [&](const armband::FrameView&) { ++n; };
   d.feed(frames[0], count);

@@ -2,7 +2,7 @@
 // The receiving side of an authenticated link (auth_frame.hpp): takes a
 // byte stream (TCP, a serial line, a file) or datagrams (UDP), and hands on
 // the payload of every frame whose tag, link and counter verify: only
-// those bytes may reach the link's parser (armband::Decoder, lpbus::Parser,
+// those bytes may reach the link's parser (armband::Parser, lpbus::Parser,
 // myo::BridgeParser, a JSON-lines reader). Nothing else ever gets through:
 // a link with a key never falls back to plain frames.
 //
@@ -63,7 +63,7 @@ struct VerifierOptions {
   Content content = Content::armband;  ///< the payload protocol frames must carry
   /// Frames announcing a larger payload are rejected as malformed; also the
   /// size of the stream buffer. The default holds an armband frame at the
-  /// armband decoder's default cap (16 KiB of values + 40).
+  /// armband parser's default cap (16 KiB of values + 40).
   std::size_t max_payload = 16384 + 64;
   /// Counters accepted out of order: 1 for byte streams (none), up to 64 for datagrams.
   std::size_t replay_window = 1;

@@ -1,5 +1,5 @@
 #pragma once
-// The streaming decoder of the armband stream (armband_stream.hpp): finds
+// The streaming parser of the armband stream (armband_stream.hpp): finds
 // frames in any byte chunks, resynchronising on a bad magic, header or CRC
 // (frame_sync.hpp), then puts each stream id's frames back in sequence
 // order with a small reorder window, dropping duplicates and counting
@@ -17,8 +17,8 @@
 
 namespace midhmi::drivers::armband {
 
-/// Limits of the armband stream decoder: payload cap, reorder window, streams tracked.
-struct DecoderOptions {
+/// Limits of the armband stream parser: payload cap, reorder window, streams tracked.
+struct ParserOptions {
   /// Frames announcing a larger payload are rejected as false starts. The
   /// default holds 64 channels x 64 int16 samples, 8 KiB, twice over.
   std::size_t max_payload = 16384;
@@ -30,8 +30,8 @@ struct DecoderOptions {
   std::uint32_t restart_gap = 1u << 16;
 };
 
-/// What the decoder saw: framing, ordering and streams it dropped.
-struct DecoderCounters : FrameCounters, ReorderCounters {
+/// What the parser saw: framing, ordering and streams it dropped.
+struct ParserCounters : FrameCounters, ReorderCounters {
   std::uint64_t streams_dropped = 0;  ///< good frames of stream ids beyond max_streams
 };
 
@@ -39,7 +39,7 @@ struct DecoderCounters : FrameCounters, ReorderCounters {
 /// in arrival order. A stream's window (reorder_window frames of the
 /// largest size) is allocated when its first frame arrives; nothing is
 /// allocated after that.
-class Decoder : public CallableFeeds<Decoder, FrameView> {
+class Parser : public CallableFeeds<Parser, FrameView> {
  public:
   /// Receives each good frame, per stream in sequence order.
   class Sink {
@@ -50,22 +50,22 @@ class Decoder : public CallableFeeds<Decoder, FrameView> {
   };
 
   /// ConfigError for a zero window or max_streams, or a payload cap over 16 MiB.
-  explicit Decoder(DecoderOptions options = {});
-  ~Decoder();
-  /// Moves the buffers and windows; the moved-from decoder may only be destroyed or assigned.
-  Decoder(Decoder&&) noexcept;
-  /// Moves the buffers and windows; the moved-from decoder may only be destroyed or assigned.
-  Decoder& operator=(Decoder&&) noexcept;
+  explicit Parser(ParserOptions options = {});
+  ~Parser();
+  /// Moves the buffers and windows; the moved-from parser may only be destroyed or assigned.
+  Parser(Parser&&) noexcept;
+  /// Moves the buffers and windows; the moved-from parser may only be destroyed or assigned.
+  Parser& operator=(Parser&&) noexcept;
 
   /// Bytes of a stream, in chunks of any size; good frames go to `sink` in sequence order.
   void feed(std::span<const std::uint8_t> bytes, Sink& sink);
   /// The end of the stream: resolves the byte buffer and flushes every window.
   void finish(Sink& sink);
   // feed(bytes, f) and finish(f) with a callable f, from CallableFeeds.
-  using CallableFeeds<Decoder, FrameView>::feed;
-  using CallableFeeds<Decoder, FrameView>::finish;
+  using CallableFeeds<Parser, FrameView>::feed;
+  using CallableFeeds<Parser, FrameView>::finish;
 
-  DecoderCounters counters() const noexcept;  ///< totals over every stream since construction
+  ParserCounters counters() const noexcept;  ///< totals over every stream since construction
   /// The reorder counters of one stream id (zero for an id not seen).
   ReorderCounters stream_counters(std::uint16_t stream_id) const noexcept;
 
@@ -85,7 +85,7 @@ class Decoder : public CallableFeeds<Decoder, FrameView> {
   };
 
  private:
-  friend CallableFeeds<Decoder, FrameView>;
+  friend CallableFeeds<Parser, FrameView>;
   template <class F>
   struct Adapter : Sink {
     explicit Adapter(F& f) : f_(f) {}
@@ -96,7 +96,7 @@ class Decoder : public CallableFeeds<Decoder, FrameView> {
 
   void on_frame(std::span<const std::uint8_t> bytes, Sink& sink);
 
-  DecoderOptions options_;
+  ParserOptions options_;
   FrameSync<Framing> sync_;
   std::vector<std::unique_ptr<Stream>> streams_;
   std::uint64_t streams_dropped_ = 0;

@@ -1,4 +1,4 @@
-// The armband stream decoder: resynchronisation with exact counters, and
+// The armband stream parser: resynchronisation with exact counters, and
 // loss, duplicate and reorder accounting over interleaved streams.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "midhmi/core/error.hpp"
-#include "midhmi/drivers/armband_decoder.hpp"
+#include "midhmi/drivers/armband_parser.hpp"
 #include "stream_helpers.hpp"
 
 namespace midhmi::drivers {
@@ -36,7 +36,7 @@ Bytes frame(std::uint16_t stream, std::uint32_t seq) {
   return armband::encode_frame(h, armband::pack_values(h.format, h.scale, v));
 }
 
-struct Collect : armband::Decoder::Sink {
+struct Collect : armband::Parser::Sink {
   std::vector<std::pair<std::uint16_t, std::uint32_t>> got;  // stream, sequence
   std::vector<double> first_values;
   void on_frame(const armband::FrameView& f) override {
@@ -45,14 +45,14 @@ struct Collect : armband::Decoder::Sink {
   }
 };
 
-using Result = test::Parsed<Collect, armband::DecoderCounters>;
+using Result = test::Parsed<Collect, armband::ParserCounters>;
 
-Result decode(const Bytes& s, std::size_t chunk = 0, armband::DecoderOptions o = {}) {
-  armband::Decoder d(o);
+Result decode(const Bytes& s, std::size_t chunk = 0, armband::ParserOptions o = {}) {
+  armband::Parser d(o);
   return test::parse_whole<Collect>(d, s, chunk);
 }
 
-TEST(ArmbandDecoder, ResynchronisesWithExactCounters) {
+TEST(ArmbandParser, ResynchronisesWithExactCounters) {
   std::mt19937 rng(2);
   Bytes s;
   std::uint64_t bad = 0, skipped = 0;
@@ -82,7 +82,7 @@ TEST(ArmbandDecoder, ResynchronisesWithExactCounters) {
   ++bad, skipped += 50;
   ASSERT_EQ(test::occurrences(s, armband::kMagic), 4u + 8u);
   for (const std::size_t chunk : {0, 1, 13, 57}) {
-    armband::DecoderOptions o;
+    armband::ParserOptions o;
     o.reorder_window = 1;
     const Result r = decode(s, chunk, o);
     EXPECT_EQ(r.out.got, (std::vector<std::pair<std::uint16_t, std::uint32_t>>{{1, 0}, {1, 1}, {1, 2}, {1, 9}})) << chunk;
@@ -95,13 +95,13 @@ TEST(ArmbandDecoder, ResynchronisesWithExactCounters) {
   }
 }
 
-TEST(ArmbandDecoder, LossDuplicatesAndReorderingPerStream) {
+TEST(ArmbandParser, LossDuplicatesAndReorderingPerStream) {
   // Datagrams of two streams as UDP might deliver them (window 4).
   Bytes s;
   for (const auto& [stream, seq] : std::vector<std::pair<std::uint16_t, std::uint32_t>>{
            {1, 0}, {2, 10}, {1, 1}, {1, 3}, {2, 12}, {1, 2}, {2, 13}, {1, 2}, {1, 6}, {2, 14}, {1, 4}, {2, 15}, {1, 5}})
     append(s, frame(stream, seq));
-  armband::DecoderOptions o;
+  armband::ParserOptions o;
   o.reorder_window = 4;
   for (const std::size_t chunk : {0, 1, 100}) {
     const Result r = decode(s, chunk, o);
@@ -115,7 +115,7 @@ TEST(ArmbandDecoder, LossDuplicatesAndReorderingPerStream) {
     EXPECT_EQ(r.counters.lost, 1u);        // stream 2's 11
     EXPECT_EQ(r.counters.late, 0u);
   }
-  armband::Decoder d(o);
+  armband::Parser d(o);
   Collect c;
   d.feed(s, c);
   ReorderCounters one;
@@ -127,10 +127,10 @@ TEST(ArmbandDecoder, LossDuplicatesAndReorderingPerStream) {
   EXPECT_EQ(d.stream_counters(9), ReorderCounters{});
 }
 
-TEST(ArmbandDecoder, FinishFlushesTheWindows) {
+TEST(ArmbandParser, FinishFlushesTheWindows) {
   Bytes s;
   for (const std::uint32_t seq : {0u, 2u, 3u}) append(s, frame(1, seq));
-  armband::Decoder d;
+  armband::Parser d;
   Collect c;
   d.feed(s, c);
   EXPECT_EQ(c.got.size(), 1u);  // 2 and 3 wait for 1
@@ -139,13 +139,13 @@ TEST(ArmbandDecoder, FinishFlushesTheWindows) {
   EXPECT_EQ(d.counters().lost, 1u);
 }
 
-TEST(ArmbandDecoder, StreamsBeyondTheLimitAreDroppedAndCounted) {
+TEST(ArmbandParser, StreamsBeyondTheLimitAreDroppedAndCounted) {
   Bytes s;
   for (std::uint32_t k = 0; k < 3; ++k) {
     append(s, frame(1, k));
     append(s, frame(2, k));
   }
-  armband::DecoderOptions o;
+  armband::ParserOptions o;
   o.max_streams = 1;
   const Result r = decode(s, 0, o);
   EXPECT_EQ(r.counters.delivered, 3u);
@@ -153,16 +153,16 @@ TEST(ArmbandDecoder, StreamsBeyondTheLimitAreDroppedAndCounted) {
   EXPECT_EQ(r.counters.frames_ok, 6u);
 }
 
-TEST(ArmbandDecoder, RejectsBadOptions) {
-  armband::DecoderOptions o;
+TEST(ArmbandParser, RejectsBadOptions) {
+  armband::ParserOptions o;
   o.reorder_window = 0;
-  EXPECT_THROW(armband::Decoder{o}, ConfigError);
+  EXPECT_THROW(armband::Parser{o}, ConfigError);
   o = {};
   o.max_streams = 0;
-  EXPECT_THROW(armband::Decoder{o}, ConfigError);
+  EXPECT_THROW(armband::Parser{o}, ConfigError);
   o = {};
   o.restart_gap = 4;
-  EXPECT_THROW(armband::Decoder{o}, ConfigError);
+  EXPECT_THROW(armband::Parser{o}, ConfigError);
 }
 
 }  // namespace
