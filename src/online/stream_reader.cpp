@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "midhmi/decoder/clock_map.hpp"
-#include "midhmi/drivers/armband_decoder.hpp"
+#include "midhmi/online/clock_map.hpp"
+#include "midhmi/drivers/armband_parser.hpp"
 #include "midhmi/drivers/lpbus.hpp"
 #include "midhmi/core/number_format.hpp"
 #include "midhmi/online/link_auth.hpp"
@@ -27,9 +27,9 @@ std::size_t row_width(StreamRole role, int emg_channels) noexcept {
 // The parsers of one connection: a reconnected sender starts afresh (its
 // sequence numbers and timestamps restart), so each link gets new ones.
 struct StreamReader::Parsers {
-  arm::Decoder armband;
+  arm::Parser armband;
   lp::Parser lpbus;
-  decoder::ClockMap clock;
+  ClockMap clock;
   std::vector<float> emg;
   bool have_emg = false;
   std::uint64_t last_emg_ns = 0;
@@ -45,7 +45,7 @@ struct StreamReader::Parsers {
   double last_t = -INFINITY;
 
   Parsers(const ReaderConfig& c)
-      : armband(arm::DecoderOptions{.reorder_window = c.reorder_window}),
+      : armband(arm::ParserOptions{.reorder_window = c.reorder_window}),
         lpbus(lp::ParserOptions{.config = c.lpbus_config}),
         emg(std::size_t(c.emg_channels)) {}
 };
@@ -82,7 +82,7 @@ ReaderCounters StreamReader::snapshot() const noexcept {
     c.bytes_skipped += long(f.bytes_skipped);
   };
   if (role_ == StreamRole::emg) {
-    const arm::DecoderCounters a = parsers_->armband.counters();
+    const arm::ParserCounters a = parsers_->armband.counters();
     add(a);
     c.lost += long(a.lost);
     c.duplicates += long(a.duplicates);

@@ -13,7 +13,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace midhmi::decoder {
+namespace midhmi::online {
 
 /// Device time to session time: offset and drift fitted online to the lower envelope of host - device.
 class ClockMap {
@@ -77,4 +77,4 @@ class ClockMap {
   double slope_ = 1.0, offset_ = 0.0;
 };
 
-}  // namespace midhmi::decoder
+}  // namespace midhmi::online
