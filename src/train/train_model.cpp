@@ -297,90 +297,99 @@ TrainData split_by_subject(const RecordingSet& all) {
   return TrainData{take(split.train), take(split.validation), take(split.test)};
 }
 
-TrainedModel train_model(const TrainData& data, const TrainConfig& config, const Progress& progress, const Notice& notice) {
-  if (data.train.recordings.empty()) throw InputError("no training recordings");
-  // With a parent, its architecture, preprocessing and window are the ones trained.
-  const TrainConfig c = config.init ? inherit_from_parent(config, config.init->parent) : config;
-  const ParentModel* parent = c.init ? &c.init->parent : nullptr;
-  TrainedModel out;
-  auto note = [&](const std::string& s) {
+namespace {
+
+// One training as it goes from stage to stage: the configuration (the
+// parent's choices in it), the windows, the split the metrics are on, the
+// seeds (drawn in a fixed order, so a seed gives the same bytes), and what
+// it records: the model, the provenance, the seconds per network.
+struct Run {
+  Run(const TrainData& data_, const TrainConfig& c_, const Progress& progress_, const Notice& notice_, TrainedModel& out_)
+      : data(data_), c(c_), parent(c_.init ? &c_.init->parent : nullptr), progress(progress_), notice(notice_), out(out_),
+        pool(std::max(1, c_.threads)), seeds(c_.seed) {}
+  void note(const std::string& s) {
     out.notices.push_back(s);
     if (notice) notice(s);
-  };
-  const io::Recording& first = data.train.recordings.front();
-  if (!first.emg) throw InputError(data.train.name_of(0) + ": no sEMG stream ('emg') to train on");
-  const double rate = first.emg->rate_hz;
-  const signal::Preprocessing pre = resolve_preprocessing(c, rate);
-  if (parent && std::abs(parent->metadata.window.rate_hz - rate) > 1e-6 * rate)
-    throw InputError(data.train.name_of(0) + ": sEMG at " + std::to_string(rate) + " Hz, the parent model " + parent->name +
-                     " was trained at " + std::to_string(parent->metadata.window.rate_hz) + " Hz");
+  }
+  const TrainData& data;
+  const TrainConfig& c;
+  const ParentModel* parent;
+  const Progress& progress;
+  const Notice& notice;
+  TrainedModel& out;
+  Dataset d;
+  std::vector<SessionData> no_windows;
+  const std::vector<SessionData>* scored = &no_windows;
+  ThreadPool pool;
+  Rng seeds;
+  json provenance, seconds = json::object();
+};
 
-  // Force networks need a force stream in every recording.
-  bool with_force = c.train_force;
-  for (const RecordingSet* set : {&data.train, &data.validation, &data.test})
-    for (std::size_t i = 0; with_force && i < set->recordings.size(); ++i)
+// Force networks need a force stream in every recording.
+bool force_in_every_recording(Run& run) {
+  if (!run.c.train_force) return false;
+  for (const RecordingSet* set : {&run.data.train, &run.data.validation, &run.data.test})
+    for (std::size_t i = 0; i < set->recordings.size(); ++i)
       if (!set->recordings[i].force) {
-        note("no force networks: " + set->name_of(i) + " has no force stream");
-        with_force = false;
+        run.note("no force networks: " + set->name_of(i) + " has no force stream");
+        return false;
       }
+  return true;
+}
 
-  // Many people wear an armband each their own way: with a reference model,
-  // every training recording's channels are first turned to the ring
-  // rotation under which the reference recognises it best.
-  TrainData turned_data;
-  json alignment;
-  if (c.align_to) {
-    const Dataset probe = build_training_dataset(data, c, with_force);
-    AdfNetTrain<float> reference(models::AdfConfig::from_json(c.align_to->metadata.networks.at("adf"), "adf"), 1);
-    if (reference.config().emg_channels != probe.channels)
-      throw InputError(c.align_to->name + ": the reference reads " + std::to_string(reference.config().emg_channels) +
-                       " sEMG channels, the recordings have " + std::to_string(probe.channels));
-    read_tensors(c.align_to->file, reference.state_dict());
-    turned_data = data;
-    json steps = json::array();
-    for (std::size_t i = 0; i < probe.train.size(); ++i) {
-      const Rotation r = best_rotation(reference, {probe.train[i]}, probe);
-      steps.push_back(std::max(0, r.steps));
-      if (r.steps <= 0) continue;
-      io::EmgStream& e = *turned_data.train.recordings[i].emg;
-      const io::Rows<float> u = e.data;
-      const auto perm = ring_rotation(ring_layout(e.layout, e.channels(), ""), r.steps);
-      for (std::size_t k = 0; k < perm.size(); ++k) e.data.col(perm[k]) = u.col(Eigen::Index(k));
-    }
-    alignment = {{"file", c.align_to->name}, {"sha256", c.align_to->sha256}, {"electrode_rotations", steps}};
+// Many people wear an armband each their own way: with a reference model,
+// every training recording's channels are first turned to the ring
+// rotation under which the reference recognises it best. The turned copy
+// of the data, and what was done for the provenance.
+TrainData turned_to_reference(const TrainData& data, const TrainConfig& c, bool with_force, json& alignment) {
+  const Dataset probe = build_training_dataset(data, c, with_force);
+  AdfNetTrain<float> reference(models::AdfConfig::from_json(c.align_to->metadata.networks.at("adf"), "adf"), 1);
+  if (reference.config().emg_channels != probe.channels)
+    throw InputError(c.align_to->name + ": the reference reads " + std::to_string(reference.config().emg_channels) +
+                     " sEMG channels, the recordings have " + std::to_string(probe.channels));
+  read_tensors(c.align_to->file, reference.state_dict());
+  TrainData turned = data;
+  json steps = json::array();
+  for (std::size_t i = 0; i < probe.train.size(); ++i) {
+    const Rotation r = best_rotation(reference, {probe.train[i]}, probe);
+    steps.push_back(std::max(0, r.steps));
+    if (r.steps <= 0) continue;
+    io::EmgStream& e = *turned.train.recordings[i].emg;
+    const io::Rows<float> u = e.data;
+    const auto perm = ring_rotation(ring_layout(e.layout, e.channels(), ""), r.steps);
+    for (std::size_t k = 0; k < perm.size(); ++k) e.data.col(perm[k]) = u.col(Eigen::Index(k));
   }
-  Dataset d = build_training_dataset(c.align_to ? turned_data : data, c, with_force);
-  if (parent && c.init->keep_normalisation) {
-    const auto lo = parent->file.values<double>("adf.norm.emg_min"), hi = parent->file.values<double>("adf.norm.emg_max");
-    if (Eigen::Index(lo.size()) != d.range.min.size() || Eigen::Index(hi.size()) != d.range.max.size())
-      throw InputError(parent->name + ": its normalisation has " + std::to_string(lo.size()) + " channels, the recordings " +
-                       std::to_string(d.range.min.size()));
-    d.range.min = Eigen::Map<const Eigen::VectorXd>(lo.data(), Eigen::Index(lo.size()));
-    d.range.max = Eigen::Map<const Eigen::VectorXd>(hi.data(), Eigen::Index(hi.size()));
-  }
-  const bool tail_validation = data.validation.recordings.empty() && c.validation_tail > 0;
-  if (tail_validation)
-    note("validation: the last " + std::to_string(int(std::lround(100 * c.validation_tail))) +
-         " % of every labelled segment of the training sessions");
-  const std::vector<SessionData>& scored = d.test.empty() ? d.validation : d.test;
-  const std::string scored_name = d.test.empty() ? (tail_validation ? "validation (tails)" : "validation") : "test";
-  if (d.test.empty()) note("no test recordings: the metrics are on the validation split");
+  alignment = {{"file", c.align_to->name}, {"sha256", c.align_to->sha256}, {"electrode_rotations", steps}};
+  return turned;
+}
 
-  ThreadPool pool(std::max(1, c.threads));
-  Rng seeds(c.seed);
+// The parent's sEMG range replaces the one fitted on the recordings.
+void keep_parent_normalisation(Dataset& d, const ParentModel& parent) {
+  const auto lo = parent.file.values<double>("adf.norm.emg_min"), hi = parent.file.values<double>("adf.norm.emg_max");
+  if (Eigen::Index(lo.size()) != d.range.min.size() || Eigen::Index(hi.size()) != d.range.max.size())
+    throw InputError(parent.name + ": its normalisation has " + std::to_string(lo.size()) + " channels, the recordings " +
+                     std::to_string(d.range.min.size()));
+  d.range.min = Eigen::Map<const Eigen::VectorXd>(lo.data(), Eigen::Index(lo.size()));
+  d.range.max = Eigen::Map<const Eigen::VectorXd>(hi.data(), Eigen::Index(hi.size()));
+}
+
+// What the model file says of its training: version, seed, splits, window,
+// the parent and augmentation; the networks' reports are added as they train.
+json provenance_of(const Run& run, bool tail_validation, const json& alignment) {
+  const TrainConfig& c = run.c;
   json provenance = {{"midhmi", library_version()},
                      {"seed", c.seed},
                      {"threads", c.threads},
-                     {"splits", {{"train", file_names(data.train.sources)},
-                                 {"validation", file_names(data.validation.sources)},
-                                 {"test", file_names(data.test.sources)}}},
+                     {"splits", {{"train", file_names(run.data.train.sources)},
+                                 {"validation", file_names(run.data.validation.sources)},
+                                 {"test", file_names(run.data.test.sources)}}},
                      {"validation", tail_validation ? "tails of the training segments" : "recordings"},
                      {"window_s", {c.timing.length_s, c.timing.step_s}},
                      {"networks", json::object()}};
   if (c.align_to) provenance["aligned_to"] = alignment;
-  if (parent)
-    provenance["parent"] = {{"file", parent->name},
-                            {"sha256", parent->sha256},
+  if (run.parent)
+    provenance["parent"] = {{"file", run.parent->name},
+                            {"sha256", run.parent->sha256},
                             {"normalisation", c.init->keep_normalisation ? "the parent's" : "fitted on the training recordings"},
                             {"feature_lr_scale", c.adf.feature_lr_scale}};
   if (c.adf.augment.active()) {
@@ -390,51 +399,63 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
     // Only when on: a model trained without it keeps its file byte for byte.
     if (a.gain_field_sd > 0) provenance["augment"]["gain_field_sd"] = a.gain_field_sd;
   }
-  out.metrics = {{"split", scored_name}};
-  json seconds = json::object();
+  return provenance;
+}
 
-  // ADF-Net.
-  models::AdfConfig adf_cfg;
-  adf_cfg.emg_channels = d.channels;
-  adf_cfg.classes = d.classes;
-  adf_cfg.kernel = c.kernel;
-  adf_cfg.fe_blocks = c.fe_blocks;
-  adf_cfg.attention = c.attention;
-  adf_cfg.reduction = c.reduction;
-  adf_cfg.hidden = c.hidden;
-  adf_cfg.fusion = c.fusion;
-  if (parent) {
-    const models::AdfConfig from_file = models::AdfConfig::from_json(parent->metadata.networks.at("adf"), "adf");
-    if (from_file.emg_channels != d.channels)
-      throw InputError(parent->name + ": its gesture network reads " + std::to_string(from_file.emg_channels) +
-                       " sEMG channels, the recordings have " + std::to_string(d.channels));
-    if (from_file.classes != d.classes)
-      throw InputError(parent->name + ": its gesture classes differ from the recordings' label names");
-    adf_cfg.reduction = from_file.reduction;
+models::AdfConfig adf_config_of(const Run& run) {
+  const TrainConfig& c = run.c;
+  models::AdfConfig cfg;
+  cfg.emg_channels = run.d.channels;
+  cfg.classes = run.d.classes;
+  cfg.kernel = c.kernel;
+  cfg.fe_blocks = c.fe_blocks;
+  cfg.attention = c.attention;
+  cfg.reduction = c.reduction;
+  cfg.hidden = c.hidden;
+  cfg.fusion = c.fusion;
+  if (run.parent) {
+    const models::AdfConfig from_file = models::AdfConfig::from_json(run.parent->metadata.networks.at("adf"), "adf");
+    if (from_file.emg_channels != run.d.channels)
+      throw InputError(run.parent->name + ": its gesture network reads " + std::to_string(from_file.emg_channels) +
+                       " sEMG channels, the recordings have " + std::to_string(run.d.channels));
+    if (from_file.classes != run.d.classes)
+      throw InputError(run.parent->name + ": its gesture classes differ from the recordings' label names");
+    cfg.reduction = from_file.reduction;
   }
-  adf_cfg.validate();
-  const std::uint64_t adf_seed = seeds.next(), adf_train_seed = seeds.next();
+  cfg.validate();
+  return cfg;
+}
+
+// ADF-Net (and, adapting a parent whose electrodes sit turned on the new
+// arm, the turned parent too, kept when it validates better). The ring
+// rotation kept, in electrodes (0: none; -1: none tried).
+int train_gesture_network(Run& run) {
+  const TrainConfig& c = run.c;
+  const Dataset& d = run.d;
+  const models::AdfConfig adf_cfg = adf_config_of(run);
+  const std::uint64_t adf_seed = run.seeds.next(), adf_train_seed = run.seeds.next();
   auto adf_from = [&](int steps) {
     auto net = std::make_unique<AdfNetTrain<float>>(adf_cfg, adf_seed, c.adf.dropout);
-    if (parent) init_from_parent(*net, "adf", *parent);
+    if (run.parent) init_from_parent(*net, "adf", *run.parent);
     if (steps > 0) permute_emg_channels(net->state_dict(), "adf", d.channels, ring_rotation(ring_layout(d.train.front().layout, d.channels, ""), steps));
     return net;
   };
+  TrainedModel& out = run.out;
   out.adf = adf_from(0);
   Rotation rotation;
   // With the parent's normalisation kept, its range belongs to its own channel
   // order: the electrodes stay as they are.
-  if (parent && c.init->align_electrodes && !c.init->keep_normalisation) rotation = best_rotation(*out.adf, d.train, d);
-  NetworkReport adf_rep = train_adf(*out.adf, d, c.adf, pool, adf_train_seed, progress);
+  if (run.parent && c.init->align_electrodes && !c.init->keep_normalisation) rotation = best_rotation(*out.adf, d.train, d);
+  NetworkReport adf_rep = train_adf(*out.adf, d, c.adf, run.pool, adf_train_seed, run.progress);
   if (rotation.steps > 0) {
     // The parent turned as the new windows suggest, adapted the same way:
     // kept when it validates better than the parent as it was.
     auto turned = adf_from(rotation.steps);
-    const NetworkReport turned_rep = train_adf(*turned, d, c.adf, pool, adf_train_seed, progress);
+    const NetworkReport turned_rep = train_adf(*turned, d, c.adf, run.pool, adf_train_seed, run.progress);
     const bool better = turned_rep.best_val_metric > adf_rep.best_val_metric;
-    note("the parent's electrodes turned by " + std::to_string(rotation.steps) + " around the arm: validation CA " +
-         std::to_string(turned_rep.best_val_metric) + " against " + std::to_string(adf_rep.best_val_metric) + " unturned" +
-         (better ? " (kept)" : " (not kept)"));
+    run.note("the parent's electrodes turned by " + std::to_string(rotation.steps) + " around the arm: validation CA " +
+             std::to_string(turned_rep.best_val_metric) + " against " + std::to_string(adf_rep.best_val_metric) + " unturned" +
+             (better ? " (kept)" : " (not kept)"));
     if (better) {
       out.adf = std::move(turned);
       adf_rep.best_epoch = turned_rep.best_epoch;
@@ -445,105 +466,151 @@ TrainedModel train_model(const TrainData& data, const TrainConfig& config, const
       rotation.steps = 0;
     }
   }
-  if (parent && rotation.steps >= 0) provenance["parent"]["electrode_rotation"] = rotation.steps;
-  provenance["networks"]["adf"] = network_json(adf_rep, "CA");
-  seconds["adf"] = adf_rep.seconds;  // in the metrics only: the file stays the same bit for bit
+  if (run.parent && rotation.steps >= 0) run.provenance["parent"]["electrode_rotation"] = rotation.steps;
+  run.provenance["networks"]["adf"] = network_json(adf_rep, "CA");
+  run.seconds["adf"] = adf_rep.seconds;  // in the metrics only: the file stays the same bit for bit
   out.metadata.networks["adf"] = adf_cfg.to_json();
-  if (!scored.empty()) out.metrics["gesture"] = gesture_metrics(*out.adf, d, scored);
-  if (!scored.empty() && c.baselines) {
+  if (!run.scored->empty()) out.metrics["gesture"] = gesture_metrics(*out.adf, d, *run.scored);
+  if (!run.scored->empty() && c.baselines) {
     const auto t0 = std::chrono::steady_clock::now();
-    out.metrics["baselines"] = classical_baselines(d, scored, c.baseline);
-    seconds["baselines"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.metrics["baselines"] = classical_baselines(d, *run.scored, c.baseline);
+    run.seconds["baselines"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
+  return rotation.steps;
+}
 
-  // One MCF-Net per grasp gesture.
-  if (with_force) {
-    out.metrics["force"] = json::object();
-    for (std::size_t g = 0; g < d.classes.size(); ++g) {
-      const std::string& name = d.classes[g];
-      const std::uint64_t net_seed = seeds.next(), train_seed = seeds.next();  // drawn for every class: stable seeds
-      if (is_rest_class(name)) continue;  // rest gets no force network
-      models::McfConfig cfg;
-      cfg.gesture = name;
-      cfg.emg_channels = d.channels;
-      cfg.kernel = c.kernel;
-      cfg.fe_blocks = c.fe_blocks;
-      cfg.attention = c.attention;
-      cfg.temporal_kernel = c.temporal_kernel;
-      cfg.lstm_hidden = c.lstm_hidden;
-      cfg.fusion = c.mcf_fusion();
-      cfg.validate("mcf." + name);
-      const bool from_parent = parent && parent->metadata.networks.contains("mcf." + name);
-      if (from_parent) {
-        cfg = models::McfConfig::from_json(parent->metadata.networks.at("mcf." + name), "mcf." + name);
-        if (cfg.emg_channels != d.channels)
-          throw InputError(parent->name + ": its force network 'mcf." + name + "' reads " + std::to_string(cfg.emg_channels) +
-                           " sEMG channels, the recordings have " + std::to_string(d.channels));
-      }
-      auto net = std::make_unique<McfNetTrain<float>>(cfg, net_seed);
-      if (from_parent) init_from_parent(*net, "mcf." + name, *parent);
-      if (from_parent && rotation.steps > 0)
-        permute_emg_channels(net->state_dict("mcf." + name), "mcf." + name, d.channels,
-                             ring_rotation(ring_layout(d.train.front().layout, d.channels, ""), rotation.steps));
-      McfTrainOptions mo = c.mcf;
-      if (!from_parent) mo.feature_lr_scale = 1.0;  // a network trained afresh learns everything
-      const NetworkReport rep = train_mcf(*net, d, int(g), mo, pool, train_seed, progress);
-      provenance["networks"]["mcf." + name] = network_json(rep, "R2");
-      seconds["mcf." + name] = rep.seconds;
-      out.metadata.networks["mcf." + name] = cfg.to_json();
-      if (!scored.empty()) out.metrics["force"][name] = force_metrics(*net, d, scored, int(g), c.mcf.sequence);
-      out.mcf.emplace(name, std::move(net));
+// One MCF-Net per grasp gesture; a parent's namesake, turned as its ADF-Net was, starts it.
+void train_force_networks(Run& run, int rotation_steps) {
+  const TrainConfig& c = run.c;
+  const Dataset& d = run.d;
+  const ParentModel* parent = run.parent;
+  run.out.metrics["force"] = json::object();
+  for (std::size_t g = 0; g < d.classes.size(); ++g) {
+    const std::string& name = d.classes[g];
+    const std::uint64_t net_seed = run.seeds.next(), train_seed = run.seeds.next();  // drawn for every class: stable seeds
+    if (is_rest_class(name)) continue;  // rest gets no force network
+    models::McfConfig cfg;
+    cfg.gesture = name;
+    cfg.emg_channels = d.channels;
+    cfg.kernel = c.kernel;
+    cfg.fe_blocks = c.fe_blocks;
+    cfg.attention = c.attention;
+    cfg.temporal_kernel = c.temporal_kernel;
+    cfg.lstm_hidden = c.lstm_hidden;
+    cfg.fusion = c.mcf_fusion();
+    cfg.validate("mcf." + name);
+    const bool from_parent = parent && parent->metadata.networks.contains("mcf." + name);
+    if (from_parent) {
+      cfg = models::McfConfig::from_json(parent->metadata.networks.at("mcf." + name), "mcf." + name);
+      if (cfg.emg_channels != d.channels)
+        throw InputError(parent->name + ": its force network 'mcf." + name + "' reads " + std::to_string(cfg.emg_channels) +
+                         " sEMG channels, the recordings have " + std::to_string(d.channels));
     }
+    auto net = std::make_unique<McfNetTrain<float>>(cfg, net_seed);
+    if (from_parent) init_from_parent(*net, "mcf." + name, *parent);
+    if (from_parent && rotation_steps > 0)
+      permute_emg_channels(net->state_dict("mcf." + name), "mcf." + name, d.channels,
+                           ring_rotation(ring_layout(d.train.front().layout, d.channels, ""), rotation_steps));
+    McfTrainOptions mo = c.mcf;
+    if (!from_parent) mo.feature_lr_scale = 1.0;  // a network trained afresh learns everything
+    const NetworkReport rep = train_mcf(*net, d, int(g), mo, run.pool, train_seed, run.progress);
+    run.provenance["networks"]["mcf." + name] = network_json(rep, "R2");
+    run.seconds["mcf." + name] = rep.seconds;
+    run.out.metadata.networks["mcf." + name] = cfg.to_json();
+    if (!run.scored->empty()) run.out.metrics["force"][name] = force_metrics(*net, d, *run.scored, int(g), c.mcf.sequence);
+    run.out.mcf.emplace(name, std::move(net));
   }
+}
 
-  // The stationarity MLP.
-  const std::uint64_t zupt_seed = seeds.next(), zupt_train_seed = seeds.next();
-  if (c.train_stationarity) {
-    std::vector<StationaritySamples> train_parts, val_parts, test_parts;
-    std::string missing;
-    for (std::size_t i = 0; i < data.train.recordings.size(); ++i) {
-      auto s = stationarity_samples(data.train.recordings[i], c.mlp);
-      if (!s) {
-        missing = data.train.name_of(i);
-        break;
-      }
-      if (data.validation.recordings.empty()) {
-        auto [head, tail] = split_tail(*s, c.validation_tail > 0 ? c.validation_tail : 0.2);
-        train_parts.push_back(std::move(head));
-        val_parts.push_back(std::move(tail));
-      } else {
-        train_parts.push_back(std::move(*s));
-      }
+// The stationarity MLP, when every training recording has a hand IMU with
+// motion capture or hand_stationary ground truth. Its seeds are drawn
+// whether it trains or not.
+void train_stationarity_network(Run& run) {
+  const std::uint64_t zupt_seed = run.seeds.next(), zupt_train_seed = run.seeds.next();
+  if (!run.c.train_stationarity) return;
+  const TrainData& data = run.data;
+  const MlpTrainOptions& o = run.c.mlp;
+  std::vector<StationaritySamples> train_parts, val_parts, test_parts;
+  for (std::size_t i = 0; i < data.train.recordings.size(); ++i) {
+    auto s = stationarity_samples(data.train.recordings[i], o);
+    if (!s) {
+      run.note("no stationarity MLP: " + data.train.name_of(i) +
+               " has neither a hand IMU with motion capture nor hand_stationary ground truth");
+      return;
     }
-    for (const auto& r : data.validation.recordings)
-      if (auto s = stationarity_samples(r, c.mlp)) val_parts.push_back(std::move(*s));
-    for (const auto& r : data.test.recordings)
-      if (auto s = stationarity_samples(r, c.mlp)) test_parts.push_back(std::move(*s));
-    if (!missing.empty()) {
-      note("no stationarity MLP: " + missing + " has neither a hand IMU with motion capture nor hand_stationary ground truth");
+    if (data.validation.recordings.empty()) {
+      auto [head, tail] = split_tail(*s, run.c.validation_tail > 0 ? run.c.validation_tail : 0.2);
+      train_parts.push_back(std::move(head));
+      val_parts.push_back(std::move(tail));
     } else {
-      const StationaritySamples train = concat(train_parts), val = concat(val_parts);
-      out.zupt = std::make_unique<StationarityMlpTrain<float>>(zupt_seed);
-      if (parent && parent->metadata.networks.contains("zupt")) init_from_parent(*out.zupt, "zupt", *parent);
-      const NetworkReport rep = train_mlp(*out.zupt, train, val.y.empty() ? nullptr : &val, c.mlp, pool, zupt_train_seed, progress);
-      provenance["networks"]["zupt"] = network_json(rep, "CA");
-      seconds["zupt"] = rep.seconds;
-      provenance["networks"]["zupt"]["labels"] = train.label_source;
-      out.metadata.networks["zupt"] = {{"type", "stationarity_mlp"}};
-      const StationaritySamples test = concat(test_parts.empty() ? val_parts : test_parts);
-      if (!test.y.empty()) out.metrics["stationarity"] = {{"accuracy", mlp_accuracy(*out.zupt, test)}, {"samples", test.y.size()}};
+      train_parts.push_back(std::move(*s));
     }
   }
+  for (const auto& r : data.validation.recordings)
+    if (auto s = stationarity_samples(r, o)) val_parts.push_back(std::move(*s));
+  for (const auto& r : data.test.recordings)
+    if (auto s = stationarity_samples(r, o)) test_parts.push_back(std::move(*s));
+  const StationaritySamples train = concat(train_parts), val = concat(val_parts);
+  TrainedModel& out = run.out;
+  out.zupt = std::make_unique<StationarityMlpTrain<float>>(zupt_seed);
+  if (run.parent && run.parent->metadata.networks.contains("zupt")) init_from_parent(*out.zupt, "zupt", *run.parent);
+  const NetworkReport rep = train_mlp(*out.zupt, train, val.y.empty() ? nullptr : &val, o, run.pool, zupt_train_seed, run.progress);
+  run.provenance["networks"]["zupt"] = network_json(rep, "CA");
+  run.seconds["zupt"] = rep.seconds;
+  run.provenance["networks"]["zupt"]["labels"] = train.label_source;
+  out.metadata.networks["zupt"] = {{"type", "stationarity_mlp"}};
+  const StationaritySamples test = concat(test_parts.empty() ? val_parts : test_parts);
+  if (!test.y.empty()) out.metrics["stationarity"] = {{"accuracy", mlp_accuracy(*out.zupt, test)}, {"samples", test.y.size()}};
+}
 
+}  // namespace
+
+TrainedModel train_model(const TrainData& data, const TrainConfig& config, const Progress& progress, const Notice& notice) {
+  if (data.train.recordings.empty()) throw InputError("no training recordings");
+  // With a parent, its architecture, preprocessing and window are the ones trained.
+  const TrainConfig c = config.init ? inherit_from_parent(config, config.init->parent) : config;
+  TrainedModel out;
+  Run run(data, c, progress, notice, out);
+  const ParentModel* parent = run.parent;
+  const io::Recording& first = data.train.recordings.front();
+  if (!first.emg) throw InputError(data.train.name_of(0) + ": no sEMG stream ('emg') to train on");
+  const double rate = first.emg->rate_hz;
+  const signal::Preprocessing pre = resolve_preprocessing(c, rate);
+  if (parent && std::abs(parent->metadata.window.rate_hz - rate) > 1e-6 * rate)
+    throw InputError(data.train.name_of(0) + ": sEMG at " + std::to_string(rate) + " Hz, the parent model " + parent->name +
+                     " was trained at " + std::to_string(parent->metadata.window.rate_hz) + " Hz");
+
+  // The windows.
+  const bool with_force = force_in_every_recording(run);
+  json alignment;
+  run.d = c.align_to ? build_training_dataset(turned_to_reference(data, c, with_force, alignment), c, with_force)
+                     : build_training_dataset(data, c, with_force);
+  if (parent && c.init->keep_normalisation) keep_parent_normalisation(run.d, *parent);
+  const bool tail_validation = data.validation.recordings.empty() && c.validation_tail > 0;
+  if (tail_validation)
+    run.note("validation: the last " + std::to_string(int(std::lround(100 * c.validation_tail))) +
+             " % of every labelled segment of the training sessions");
+  run.scored = run.d.test.empty() ? &run.d.validation : &run.d.test;
+  const std::string scored_name = run.d.test.empty() ? (tail_validation ? "validation (tails)" : "validation") : "test";
+  if (run.d.test.empty()) run.note("no test recordings: the metrics are on the validation split");
+
+  // The networks, in the order their seeds are drawn.
+  run.provenance = provenance_of(run, tail_validation, alignment);
+  out.metrics = {{"split", scored_name}};
+  const int rotation_steps = train_gesture_network(run);
+  if (with_force) train_force_networks(run, rotation_steps);
+  train_stationarity_network(run);
+
+  // The metadata.
   out.metadata.preprocessing = pre.empty() ? json::object() : pre.to_json();
-  const signal::WindowSamples ws = d.samples;
-  out.metadata.window = {d.rate_hz, ws.length, ws.step};
+  const signal::WindowSamples ws = run.d.samples;
+  out.metadata.window = {run.d.rate_hz, ws.length, ws.step};
   out.metadata.q_offset = c.q_offset;
   out.metadata.wrist = c.wrist;
-  out.metadata.extra["training"] = provenance;
+  out.metadata.extra["training"] = run.provenance;
   out.metadata.extra["normalisation"] = normalisation_json(c, pre.settling_samples(), parent && c.init->keep_normalisation);
-  out.metrics["training"] = provenance["networks"];
-  out.metrics["training_seconds"] = seconds;
+  out.metrics["training"] = run.provenance["networks"];
+  out.metrics["training_seconds"] = run.seconds;
   return out;
 }
 
