@@ -237,6 +237,9 @@ class Decoder {
 
   /// Counts since construction or reset().
   const DecoderStats& stats() const noexcept;
+  /// The options it runs with, as given (the output queue it holds may be
+  /// larger: see DecoderOptions::output_queue).
+  const DecoderOptions& options() const noexcept;
   /// The model file's `__metadata__.midhmi`.
   const models::ModelMetadata& metadata() const noexcept;
   /// The gesture classes, in the networks' order: DecoderOutput::gesture

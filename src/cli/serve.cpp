@@ -67,11 +67,8 @@ int run_serve(int argc, char** argv) {
 
   DecoderOptions options = decoder_options(args);
   options.hand_pose = args.get_optional("hand-imu").has_value();
-  online::RunLimits limits;
-  limits.duration_s = args.get_double("duration");
-  limits.idle_exit_s = args.get_double("idle-exit");
-  limits.max_windows = args.get_int("max-windows");
-  limits.stop = &stop_requested();
+  online::RunLimits limits{.duration_s = args.get_double("duration"), .max_windows = args.get_int("max-windows"),
+                           .idle_exit_s = args.get_double("idle-exit"), .stop = &stop_requested()};
   const long reorder = args.get_int("reorder-window");
   if (!(limits.duration_s >= 0) || !(limits.idle_exit_s >= 0) || limits.max_windows < 0)
     throw UsageError("--duration, --idle-exit and --max-windows must not be negative");
@@ -81,45 +78,30 @@ int run_serve(int argc, char** argv) {
   so.device_clock = args.get_choice("clock", {"host", "device"}) == "device";
   so.merge_wait_s = args.get_optional("merge-wait") ? args.get_double("merge-wait") : options.watchdog_s;
   if (!(so.merge_wait_s >= 0)) throw UsageError("--merge-wait must not be negative");
-  // Outputs are polled after every push, so the queue fills only when many
-  // windows complete at once: when samples that waited for a silent IMU
-  // are given up (a watchdog's worth) or at the end. Room for all of them,
-  // so that no command is ever dropped.
-  models::Model<float> model = models::Model<float>::load(args.get("model"));
-  const auto& w = model.metadata().window;
-  options.output_queue = std::max(options.output_queue, std::size_t(2 * options.watchdog_s * w.rate_hz / w.step) + 16);
-  Decoder d(std::move(model), options);
+  Decoder d(models::Model<float>::load(args.get("model")), options);
 
   online::Session session(d, so);
   online::ReaderConfig rc = session.reader_config();
-  rc.max_gap_s = options.max_gap_s;
   rc.freshness_s = args.get_double("freshness");
   rc.lpbus_config = drivers::lpbus::Config::parse(args.get("lpbus-config"));
+  rc.reorder_window = std::size_t(reorder);
   const auto commands_url = args.get_optional("commands");
   if (!commands_url && !args.has("ros2")) throw UsageError("give --commands URL, --ros2, or both");
-  // A commands client that reads slowly, or not at all, never holds up decoding: it misses commands (counted).
-  std::unique_ptr<transport::ByteSink> sink;
   const std::optional<LinkKey> commands_key = link_key(args, "commands");
-  transport::SinkOptions queue;
-  queue.queue_bytes = 1 << 20;
-  if (commands_url && commands_key) sink = online::open_signed_sink(transport::Endpoint::parse(*commands_url), *commands_key, "commands", queue);
-  else if (commands_url) sink = transport::open_sink(transport::Endpoint::parse(*commands_url), queue);
+  std::unique_ptr<transport::ByteSink> sink = commands_url ? online::open_commands_sink(*commands_url, commands_key) : nullptr;
   std::optional<online::JsonLinesSink> commands;
   if (sink) session.add_sink(commands.emplace(*sink));
-  // The ROS 2 sink is one sink among others: when it cannot start, the others run.
-  std::optional<online::Ros2Publisher> ros2;
-  std::optional<online::Ros2Sink> ros2_sink;
+  std::optional<online::Ros2Output> ros2;
   if (args.has("ros2")) {
-    try {
+    const auto ros2_options = [&] {
       online::Ros2Options o;
       o.ns = args.get("ros2-namespace");
       o.frame_id = args.get("ros2-frame");
       if (auto domain = args.get_optional("ros2-domain")) o.domain = online::ros2_parse_domain(*domain, "--ros2-domain");
-      ros2_sink.emplace(ros2.emplace(o)).attach(session);
-    } catch (const Error& e) {
-      if (!sink) throw;
-      std::cerr << "midhmi serve: warning: the ROS 2 sink did not start, the JSON lines go on: " << e.what() << "\n";
-    }
+      return o;
+    };
+    if (!ros2.emplace(session, ros2_options, sink != nullptr).running())
+      std::cerr << "midhmi serve: warning: the ROS 2 sink did not start, the JSON lines go on: " << ros2->not_started() << "\n";
   }
   std::unique_ptr<online::Console> console = open_console(
       args, "serve",
@@ -133,8 +115,6 @@ int run_serve(int argc, char** argv) {
     online::ReaderConfig c = rc;
     c.key = link_key(args, option);
     if (!c.key) plain.push_back(online::role_name(role));
-    const bool udp = transport::Endpoint::parse(url).kind == transport::Endpoint::Kind::udp;
-    c.reorder_window = reorder > 0 ? std::size_t(reorder) : udp ? 8 : 1;  // TCP never reorders: holding frames only adds latency
     session.add_stream(role, url, c);
   };
   add(online::StreamRole::emg, args.get("emg"), "emg");
@@ -161,7 +141,7 @@ int run_serve(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> extra = {{"commands_dropped_bytes", std::to_string(sink ? sink->dropped_bytes() : 0)},
                                                             {"commands_dropped", std::to_string(sink ? sink->dropped_messages() : 0)}};
   if (ros2)
-    for (auto& field : online::ros2_summary_fields(ros2->counters())) extra.push_back(std::move(field));
+    for (auto& field : ros2->summary_fields()) extra.push_back(std::move(field));
   std::cerr << "midhmi serve: " << online::summary_line(session.status(), extra) << "\n";
   return 0;
 }

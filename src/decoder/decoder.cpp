@@ -447,6 +447,7 @@ void Decoder::set_robot_pose(const Eigen::Vector3d& position, const Quatd& orien
 }
 
 const DecoderStats& Decoder::stats() const noexcept { return impl_->stats; }
+const DecoderOptions& Decoder::options() const noexcept { return impl_->o; }
 const models::ModelMetadata& Decoder::metadata() const noexcept { return impl_->model.metadata(); }
 const std::vector<std::string>& Decoder::class_names() const noexcept { return impl_->classes; }
 int Decoder::emg_channels() const noexcept { return impl_->channels; }

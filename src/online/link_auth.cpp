@@ -80,6 +80,13 @@ std::unique_ptr<transport::ByteSink> open_signed_sink(const transport::Endpoint&
   return transport::open_sink(e, options);
 }
 
+std::unique_ptr<transport::ByteSink> open_commands_sink(const std::string& url, const std::optional<LinkKey>& key) {
+  transport::SinkOptions queue;
+  queue.queue_bytes = 1 << 20;
+  const transport::Endpoint e = transport::Endpoint::parse(url);
+  return key ? open_signed_sink(e, *key, "commands", queue) : transport::open_sink(e, queue);
+}
+
 SigningSink::SigningSink(std::unique_ptr<transport::ByteSink> inner, const LinkKey& key, const std::string& stream)
     : inner_(std::move(inner)),
       signer_(key, link_identity(stream).link, link_identity(stream).content, auth::new_session_id(), auth::Counting::wall_clock_us) {}

@@ -40,6 +40,7 @@ ReaderConfig Session::reader_config() const {
   ReaderConfig c;
   c.emg_channels = decoder_.emg_channels();
   c.emg_rate_hz = decoder_.emg_rate_hz();
+  c.max_gap_s = decoder_.options().max_gap_s;  // the reader conceals what the Decoder would not call a gap
   c.device_clock = options_.device_clock;
   // Room for the samples of twice the merge's wait at the sEMG rate, and
   // never less than two seconds of it.

@@ -50,14 +50,26 @@ struct StreamReader::Parsers {
         emg(std::size_t(c.emg_channels)) {}
 };
 
+namespace {
+
+// A reorder window of 0 is the link's own: frames over UDP may come out of
+// order, over TCP (and serial, files) never, and holding them there would
+// only add latency.
+ReaderConfig for_link(ReaderConfig c, const std::string& url) {
+  if (c.reorder_window == 0) c.reorder_window = transport::Endpoint::parse(url).kind == transport::Endpoint::Kind::udp ? 8 : 1;
+  return c;
+}
+
+}  // namespace
+
 StreamReader::StreamReader(StreamRole role, const std::string& url, const ReaderConfig& config, Inbox& inbox)
     : role_(role),
       url_(url),
-      config_(config),
+      config_(for_link(config, url)),
       inbox_(inbox),
       source_(transport::open_source(transport::Endpoint::parse(url))),
       drop_when_full_(transport::Endpoint::parse(url).kind == transport::Endpoint::Kind::udp),
-      parsers_(std::make_unique<Parsers>(config)),
+      parsers_(std::make_unique<Parsers>(config_)),
       staged_(config.queue_samples, SampleRow(row_width(role, config.emg_channels))),
       incoming_(config.queue_samples, SampleRow(row_width(role, config.emg_channels))) {
   if (config.key)

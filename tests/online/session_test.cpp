@@ -157,6 +157,20 @@ TEST(SessionMerge, AnEndedStreamIsNotWaitedFor) {
   EXPECT_EQ(rig.log.size(), 1u);
 }
 
+TEST(SessionReaders, TakeTheDecodersGapLimitAndLeaveTheReorderWindowToTheLink) {
+  DecoderOptions o;
+  o.max_gap_s = 0.125;
+  Decoder d = Decoder::from_file(kModel.string(), o);
+  Session s(d, {.merge_wait_s = 0.5});
+  const ReaderConfig c = s.reader_config();
+  EXPECT_EQ(c.max_gap_s, 0.125);
+  EXPECT_EQ(c.emg_channels, 8);
+  EXPECT_EQ(c.emg_rate_hz, 2000);
+  EXPECT_EQ(c.reorder_window, 0u);  // the link's: 8 over UDP, 1 otherwise (the fault tests reorder over UDP)
+  EXPECT_EQ(c.queue_samples, 2u * 2000 + 1024);  // two seconds at least
+  EXPECT_EQ(d.options().max_gap_s, 0.125);
+}
+
 TEST(SessionHold, HoldsAtTheWindowRateWhenTheEmgStops) {
   Rig rig(0.0);
   // 0.2 s of every stream on the host clock, then the sEMG stops.

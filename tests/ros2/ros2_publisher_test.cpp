@@ -13,6 +13,7 @@
 #include <map>
 
 #include "midhmi/online/ros2_names.hpp"
+#include "midhmi/online/ros2_sink.hpp"
 #include "midhmi/online/ros2_standard_types.hpp"
 #include "ros2_test_dds.hpp"
 #include "thrown_message.hpp"
@@ -308,6 +309,34 @@ TEST_F(Ros2PublisherTest, BadConfigurationsDomainsAndASecondPublisherAreClearErr
   o.cyclone_config = test::loopback_cyclone_config();
   EXPECT_EQ(error(o), "ROS 2: DDS domain " + std::to_string(test::test_domain()) +
                           " is already open in this process with another Cyclone DDS configuration");
+}
+
+TEST_F(Ros2PublisherTest, AnOutputThatCannotStartStandsAsideOnlyWhenOthersCarryTheCommands) {
+  Decoder d = Decoder::from_file((test::fixtures_dir() / "model_small.safetensors").string());
+  Session session(d);
+  Ros2Options bad = options();
+  bad.domain = 233;
+  // Beside other sinks: no topics, the reason kept, no summary fields.
+  const Ros2Output aside(session, bad, true);
+  EXPECT_FALSE(aside.running());
+  EXPECT_EQ(aside.not_started(), "ROS 2: domain id 233 is out of range (0..232; ROS 2 recommends 0..101)");
+  EXPECT_TRUE(aside.summary_fields().empty());
+  // Options that cannot be made (a domain id given as text) stand aside the same way.
+  const Ros2Output unparsed(session, [] {
+    Ros2Options o;
+    o.domain = ros2_parse_domain("999", "--ros2-domain");
+    return o;
+  }, true);
+  EXPECT_FALSE(unparsed.running());
+  EXPECT_EQ(unparsed.not_started().rfind("--ros2-domain '999': out of range", 0), 0u) << unparsed.not_started();
+  // Alone: the error stands.
+  EXPECT_EQ(test::thrown_message<ConfigError>([&] { Ros2Output alone(session, bad, false); }),
+            "ROS 2: domain id 233 is out of range (0..232; ROS 2 recommends 0..101)");
+  // Started: its counters are the summary's ros2_ fields.
+  const Ros2Output running(session, options(), false);
+  EXPECT_TRUE(running.running());
+  EXPECT_TRUE(running.not_started().empty());
+  EXPECT_EQ(running.summary_fields(), ros2_summary_fields(Ros2Counters{}));
 }
 
 TEST_F(Ros2PublisherTest, ADomainAlreadyCreatedByOtherCodeIsJoinedWithAWarning) {

@@ -5,6 +5,7 @@
 // frames).
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,13 @@ drivers::auth::Verifier make_verifier(const LinkKey& key, const std::string& str
 /// ConfigError for an unknown stream.
 std::unique_ptr<transport::ByteSink> open_signed_sink(const transport::Endpoint& endpoint, const LinkKey& key, const std::string& stream,
                                                       transport::SinkOptions options = {});
+
+/// Where a session's commands go (`serve --commands`): a sink that never
+/// holds up decoding, with a queue of 1 MiB (a client that reads slowly,
+/// or not at all, misses whole commands, counted as dropped), signed as
+/// open_signed_sink() signs when there is a key, plain otherwise.
+/// midhmi::Error as open_sink.
+std::unique_ptr<transport::ByteSink> open_commands_sink(const std::string& url, const std::optional<LinkKey>& key);
 
 /// What a session says once at its start when some links take frames
 /// without a key: `plain_inputs` names the input streams without one,

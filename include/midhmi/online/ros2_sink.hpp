@@ -3,7 +3,14 @@
 // output is published on the topics, and before each merge the newest
 // robot pose received on robot_pose goes to the Decoder
 // (Decoder::set_robot_pose) and the publisher's warnings to the session's
-// messages.
+// messages. Ros2Output owns both, as `serve --ros2` uses them.
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "midhmi/core/error.hpp"
 #include "midhmi/online/ros2_publisher.hpp"
 #include "midhmi/online/session.hpp"
 
@@ -30,6 +37,45 @@ class Ros2Sink final : public CommandSink {
 
  private:
   Ros2Publisher& publisher_;
+};
+
+/// A session's ROS 2 topics, one output among others: when the publisher
+/// cannot start (no DDS, a bad domain) and other sinks carry the commands,
+/// the session goes on without it and says why; alone, its error stands.
+class Ros2Output {
+ public:
+  /// Starts the publisher and attaches its sink to `session` (which it must
+  /// outlive). midhmi::Error from Ros2Publisher unless `others_carry_commands`.
+  Ros2Output(Session& session, const Ros2Options& options, bool others_carry_commands)
+      : Ros2Output(session, [&options] { return options; }, others_carry_commands) {}
+  /// The same with options made by `make_options()`, whose errors (a domain
+  /// id given as text, say) stand aside as the publisher's do.
+  template <class MakeOptions, class = std::enable_if_t<std::is_invocable_r_v<Ros2Options, MakeOptions>>>
+  Ros2Output(Session& session, MakeOptions&& make_options, bool others_carry_commands) {
+    try {
+      sink_.emplace(publisher_.emplace(make_options())).attach(session);
+    } catch (const Error& e) {
+      if (!others_carry_commands) throw;
+      publisher_.reset();
+      not_started_ = e.what();
+    }
+  }
+  Ros2Output(const Ros2Output&) = delete;
+  Ros2Output& operator=(const Ros2Output&) = delete;
+
+  /// The topics are published.
+  bool running() const noexcept { return publisher_.has_value(); }
+  /// Why the publisher did not start (empty while running).
+  const std::string& not_started() const noexcept { return not_started_; }
+  /// The publisher's counters as summary fields (ros2_...); none when it did not start.
+  std::vector<std::pair<std::string, std::string>> summary_fields() const {
+    return publisher_ ? ros2_summary_fields(publisher_->counters()) : std::vector<std::pair<std::string, std::string>>{};
+  }
+
+ private:
+  std::optional<Ros2Publisher> publisher_;
+  std::optional<Ros2Sink> sink_;
+  std::string not_started_;
 };
 
 }  // namespace midhmi::online

@@ -110,9 +110,9 @@ class Session {
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
 
-  /// A reader configuration for this decoder (channels, rate, gap limit,
-  /// clock, queue sizes), to adjust (LP-BUS layout, reorder window) and
-  /// give to add_stream().
+  /// A reader configuration for this decoder (channels, rate, its gap
+  /// limit, clock, queue sizes; the reorder window the link's), to adjust
+  /// (LP-BUS layout, key) and give to add_stream().
   ReaderConfig reader_config() const;
   /// A live device stream, read by its own thread from `url` once start()
   /// is called. midhmi::Error naming the URL when it cannot be opened.

@@ -64,7 +64,7 @@ struct ReaderConfig {
   double max_gap_s = 0.05;     ///< lost sEMG up to this long is concealed; longer is a gap for the Decoder
   bool device_clock = false;   ///< true: the devices' own timestamps; false: mapped onto the host clock
   drivers::lpbus::Config lpbus_config;  ///< until the stream sends a GET_CONFIG reply
-  std::size_t reorder_window = 1;       ///< armband frames held back to undo reordering
+  std::size_t reorder_window = 0;       ///< armband frames held back to undo reordering (0: the link's, 8 over UDP, 1 otherwise)
   std::size_t queue_samples = 8192;     ///< samples each of the reader's two rings holds
   std::optional<LinkKey> key;           ///< the link's key: then only frames that verify reach the parsers
   /// With a key, over UDP: seconds a frame's counter may lie from this
