@@ -51,6 +51,21 @@ TEST(RecordingCheck, AFileThatCrashesTheCheckIsReportedByNameAsDamaged) {
   EXPECT_NE(abort.find("signal 6"), std::string::npos) << abort;
 }
 
+TEST(RecordingCheck, AFileThatCrashesLibhdf5IsRefusedAndTheCallerLivesOn) {
+  // Found by fuzz_recording (minimised): a recording whose string attribute
+  // points into a damaged global heap; libhdf5 1.10's H5HG_read follows it
+  // and crashes (signal 11). Read here directly, it would end this test.
+  const std::filesystem::path file = test::fixtures_dir() / "recording_crashes_libhdf5.h5";
+  const std::string m = thrown_message([&] { (void)read_untrusted_recording(file); });
+  ASSERT_EQ(m.rfind(file.string() + ": ", 0), 0u) << m;  // refused by name, whichever libhdf5 reads it
+  if (m.find("crashed") != std::string::npos)
+    EXPECT_NE(m.find(": the file is damaged: reading it crashed a separate process (signal 11"), std::string::npos) << m;
+  // And the program goes on: a good file still reads.
+  test::TempDir dir("check-after-crash");
+  write_recording(dir / "s.h5", test::small_recording(2.0, 1));
+  EXPECT_NO_THROW((void)read_untrusted_recording(dir / "s.h5"));
+}
+
 TEST(RecordingCheck, AFileThatHangsTheCheckIsStoppedAndReportedAsDamaged) {
   const auto start = std::chrono::steady_clock::now();
   const std::string m = thrown_message(
