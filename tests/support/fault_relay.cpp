@@ -123,9 +123,13 @@ void FaultRelay::run_tcp() {
         ::close(c);  // one sender at a time; none while disconnected
       } else if (c >= 0) {
         in = c;
+        {
+          // Counted before the relay connects on, so a receiver that has
+          // accepted that connection always sees it counted.
+          std::lock_guard lock(mutex_);
+          ++counts_.connections;
+        }
         out = connect_loopback(to_port_, 200);
-        std::lock_guard lock(mutex_);
-        ++counts_.connections;
       }
     }
     if (in >= 0 && (p[1].revents & (POLLIN | POLLHUP | POLLERR))) {
