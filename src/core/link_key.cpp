@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <sys/random.h>
+#include <sodium.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -76,6 +77,14 @@ LinkKey LinkKey::generate() {
 }
 
 LinkKey::~LinkKey() { wipe(bytes_.data(), bytes_.size()); }
+
+LinkKey LinkKey::derive(std::uint64_t id, const char (&context)[9]) const {
+  static_assert(crypto_kdf_KEYBYTES == kSize && crypto_kdf_CONTEXTBYTES == 8 && crypto_kdf_BYTES_MAX >= kSize);
+  LinkKey k;
+  if (sodium_init() < 0 || crypto_kdf_derive_from_key(k.bytes_.data(), kSize, id, context, bytes_.data()) != 0)
+    throw Error("link key: libsodium's key derivation failed");
+  return k;
+}
 
 LinkKey read_key_file(const std::filesystem::path& path) {
   const std::string name = "key file '" + path.string() + "'";

@@ -47,16 +47,7 @@ std::uint64_t new_session_id() {
   return id;
 }
 
-LinkKey session_key(const LinkKey& key, std::uint64_t session) {
-  static_assert(crypto_kdf_KEYBYTES == LinkKey::kSize && crypto_kdf_CONTEXTBYTES == 8);
-  if (sodium_init() < 0) throw Error("authenticated framing: libsodium could not be initialised");
-  std::array<std::uint8_t, LinkKey::kSize> sub{};
-  if (crypto_kdf_derive_from_key(sub.data(), sub.size(), session, "mdlinkv2", key.bytes().data()) != 0)
-    throw Error("authenticated framing: the session key could not be derived");
-  LinkKey k(sub);
-  sodium_memzero(sub.data(), sub.size());
-  return k;
-}
+LinkKey session_key(const LinkKey& key, std::uint64_t session) { return key.derive(session, "mdlinkv2"); }
 
 std::array<std::uint8_t, Challenge::kSize> Challenge::encode() const noexcept {
   std::array<std::uint8_t, kSize> b{};

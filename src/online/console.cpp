@@ -113,13 +113,8 @@ std::string default_emg_layout(int channels) { return channels == 64 ? "4x16" : 
 std::string console_token_from_key(const LinkKey& key) {
   // A subkey of its own (id 1, context "mdconsol"): the token opens the
   // page and says nothing of the key, whose other uses it cannot replace.
-  static_assert(crypto_kdf_KEYBYTES == LinkKey::kSize);
-  unsigned char sub[32];
-  if (sodium_init() < 0 || crypto_kdf_derive_from_key(sub, sizeof sub, 1, "mdconsol", key.bytes().data()) != 0)
-    throw Error("console token: libsodium's key derivation failed");
-  std::string t = hex(sub, sizeof sub);
-  sodium_memzero(sub, sizeof sub);
-  return t;
+  const LinkKey sub = key.derive(1, "mdconsol");
+  return hex(sub.bytes().data(), sub.bytes().size());
 }
 
 std::string random_console_token() {

@@ -35,6 +35,11 @@ class LinkKey {
   LinkKey& operator=(const LinkKey&) = default;
 
   std::span<const std::uint8_t, kSize> bytes() const noexcept { return bytes_; }  ///< the key itself, for the HMAC
+  /// Subkey `id` of this key for one use, named by an 8-character
+  /// `context` (libsodium's crypto_kdf_derive_from_key): subkeys of other
+  /// ids or contexts say nothing of each other or of this key. Error when
+  /// libsodium fails to start.
+  LinkKey derive(std::uint64_t id, const char (&context)[9]) const;
 
  private:
   LinkKey() = default;
