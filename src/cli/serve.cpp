@@ -2,8 +2,7 @@
 // stream for the sEMG, LP-BUS for the IMUs), through the Decoder, and
 // teleoperation commands out as JSON lines and/or ROS 2 topics, one per
 // window step: an online::Session configured from the command line.
-#include <algorithm>
-#include <atomic>
+#include <cmath>
 #include <iostream>
 #include <optional>
 
@@ -13,6 +12,7 @@
 #include "console_options.hpp"
 #include "stop_signal.hpp"
 #include "midhmi/core/error.hpp"
+#include "midhmi/core/number_format.hpp"
 #include "midhmi/decoder.hpp"
 #include "midhmi/drivers/lpbus_config.hpp"
 #include "link_auth.hpp"
@@ -50,7 +50,8 @@ int run_serve(int argc, char** argv) {
       .option("max-windows", "N", "stop after this many window commands (0: no limit)", "0")
       .option("idle-exit", "SECONDS", "stop when every stream has been silent this long (for UDP, which has no end; 0: never)", "0")
       .option("freshness", "SECONDS",
-              "with a key, over UDP: how far a frame's counter (its sender's clock) may lie from this machine's clock", "2")
+              "with a key, over UDP: how far a frame's counter (its sender's clock) may lie from this machine's clock",
+              format_number(online::kDefaultFreshnessS))
       .flag("quiet", "no status line every second");
   add_console_options(args, "also serve the operator's console: a live page of the decoding, and GET /status");
   add_key_options(args, {"emg", "hand-imu", "forearm-imu", "commands"});

@@ -150,19 +150,22 @@ void StreamReader::hand_over() {
   inbox_.news.notify_one();
 }
 
-void StreamReader::note(const std::string& message) {
-  if (warned_) return;  // once per stream: a stream of bad frames must not flood stderr
-  warned_ = true;
+void StreamReader::say(const std::string& message) {
   std::lock_guard lock(inbox_.mutex);
   inbox_.messages.push_back(std::string(role_name(role_)) + " (" + url_ + "): " + message);
 }
 
+void StreamReader::note(const std::string& message) {
+  if (warned_) return;  // once per stream: a stream of bad frames must not flood stderr
+  warned_ = true;
+  say(message);
+}
+
 void StreamReader::clock_jumped(double by_s) {
   ++clock_jumps_;
-  std::lock_guard lock(inbox_.mutex);
   if (clock_jumps_ <= 3)  // the first few, each once: a clock that keeps jumping must not flood stderr
-    inbox_.messages.push_back(std::string(role_name(role_)) + " (" + url_ + "): the device's clock jumped by " + format_number(by_s) +
-                              " s; its samples go on from where they were (" + std::to_string(clock_jumps_) + " so far)");
+    say("the device's clock jumped by " + format_number(by_s) + " s; its samples go on from where they were (" +
+        std::to_string(clock_jumps_) + " so far)");
 }
 
 double StreamReader::session_time(double device_s, double arrival, bool observe) {
@@ -362,11 +365,9 @@ void StreamReader::run() {
     link_carried_ = link_carried_ || used > 0;
     if (verifier_ && !said_without_sessions_ && verifier_->counters().without_sessions > 0) {
       said_without_sessions_ = true;
-      std::lock_guard lock(inbox_.mutex);
-      inbox_.messages.push_back(std::string(role_name(role_)) + " (" + url_ +
-                                "): the sender sends authenticated frames of version 1, without sessions: it must answer the receiver's "
-                                "challenge and sign in its session (version 2; docs/protocols.md, \"Sessions\"). Update the device's "
-                                "firmware or bridge, or the midhmi that sends; its frames are refused");
+      say("the sender sends authenticated frames of version 1, without sessions: it must answer the receiver's "
+          "challenge and sign in its session (version 2; docs/protocols.md, \"Sessions\"). Update the device's "
+          "firmware or bridge, or the midhmi that sends; its frames are refused");
     }
     drop_if_nothing_verifies(n, used);
     const bool closed = (was_connected && !connected) || finished;

@@ -29,6 +29,7 @@
 #include "midhmi/drivers/auth_verifier.hpp"
 #include "midhmi/drivers/lpbus_config.hpp"
 #include "midhmi/online/input.hpp"
+#include "midhmi/online/link_auth.hpp"
 #include "midhmi/transport/byte_stream.hpp"
 
 namespace midhmi::online {
@@ -69,7 +70,7 @@ struct ReaderConfig {
   std::optional<LinkKey> key;           ///< the link's key: then only frames that verify reach the parsers
   /// With a key, over UDP: seconds a frame's counter may lie from this
   /// host's clock (docs/protocols.md, "Sessions").
-  double freshness_s = 2.0;
+  double freshness_s = kDefaultFreshnessS;
 };
 
 /// What a stream reader saw on its link, since it started.
@@ -154,7 +155,8 @@ class StreamReader {
   double* stage();
   void hand_over();
   double session_time(double device_s, double arrival, bool observe);
-  void note(const std::string& message);
+  void say(const std::string& message);   // a message to the session, as "<stream> (<url>): ..."
+  void note(const std::string& message);  // the same, once per stream
 
   StreamRole role_;
   std::string url_;
