@@ -80,7 +80,6 @@ class TcpClientSource final : public ByteSource {
     ++counters_.closed_by_request;
   }
   LinkCounters link_counters() const noexcept override { return counters_; }
-  bool can_reply() const noexcept override { return conn_.connected(); }
   bool reply(std::span<const std::uint8_t> bytes) override { return conn_.connected() && send_all(conn_.fd(), bytes); }
 
  private:
@@ -138,7 +137,6 @@ class TcpListenSource final : public ByteSource {
     ++counters_.closed_by_request;
   }
   LinkCounters link_counters() const noexcept override { return counters_; }
-  bool can_reply() const noexcept override { return bool(client_); }
   bool reply(std::span<const std::uint8_t> bytes) override { return client_ && send_all(client_.get(), bytes); }
 
  private:

@@ -52,10 +52,9 @@ class ByteSource {
   /// client reconnects later. No effect on other kinds.
   virtual void close_connection() {}
   virtual LinkCounters link_counters() const noexcept { return {}; }  ///< what the endpoint refused or closed so far
-  /// Whether reply() can reach the present peer's side: a TCP connection.
-  virtual bool can_reply() const noexcept { return false; }
-  /// Sends `bytes` back to the present peer (a receiver's session challenge);
-  /// false when there is no connection to send on, or it failed.
+  /// Sends `bytes` back to the present peer (a receiver's session challenge):
+  /// a TCP connection's; false when there is none to send on (other kinds,
+  /// no client now) or it failed.
   virtual bool reply(std::span<const std::uint8_t> bytes) {
     (void)bytes;
     return false;
