@@ -221,7 +221,6 @@ struct Verifier::Impl {
     if (id == 0) throw ConfigError("authenticated framing: session id 0");
     hmac.rekey(session_key(psk, id).bytes());
     session = id;
-    if (candidate_session == id) candidate_session = 0;
     window = AntiReplayWindow(options.replay_window);
     any_accepted = false;
     return Challenge{options.link, options.content, id}.encode();
