@@ -134,8 +134,9 @@ int run_replay(int argc, char** argv) {
     if (auto key = link_key(args, option)) {
       o.sink = online::open_signed_sink(e, *key, name);
       o.envelope = drivers::auth::kOverhead;
+    } else {
+      o.sink = transport::open_sink(e);
     }
-    else o.sink = transport::open_sink(e);
     out.push_back(std::move(o));
   };
   add("emg", emg_url, "emg", [&] {
@@ -177,11 +178,10 @@ int run_replay(int argc, char** argv) {
       ++next->dropped;
       if (drop_log) *drop_log << next->name << "," << f.index << "," << format_number(f.first_t) << "," << format_number(f.send_t) << "\n";
     } else {
-      const std::vector<std::uint8_t>& bytes = f.bytes;
-      const double waited = deliver(*next, bytes, connect_timeout);
+      const double waited = deliver(*next, f.bytes, connect_timeout);
       wall_start += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(waited));  // pacing starts when linked
       if (f.index >= 0) ++next->sent;
-      next->bytes += long(bytes.size() + next->envelope);
+      next->bytes += long(f.bytes.size() + next->envelope);
     }
     if (next->frames->done()) {  // close the link: over TCP the receiver sees the stream end
       next->link_lost_bytes = next->sink->dropped_bytes() - next->connect_retries_bytes;

@@ -34,7 +34,9 @@ TEST(QueuedFileSink, WritesEveryMessageInOrderToAFile) {
     for (int k = 0; k < 300; ++k) {
       sink->write(bytes(line(k)));
       all += line(k);
-      if (k % 50 == 0) EXPECT_TRUE(sink->flush(std::chrono::seconds(10)));  // lets the ring wrap
+      if (k % 50 == 0) {
+        EXPECT_TRUE(sink->flush(std::chrono::seconds(10)));  // lets the ring wrap
+      }
     }
     EXPECT_TRUE(sink->flush(std::chrono::seconds(10)));
     EXPECT_EQ(sink->dropped_messages(), 0);

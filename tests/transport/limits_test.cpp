@@ -266,7 +266,9 @@ std::vector<int> whole_messages(const std::string& text) {
 
 TEST(SlowConsumers, ACommandsSinkNeverWaitsForAClientThatDoesNotRead) {
   const int port = free_port();
-  auto sink = open_sink(Endpoint::parse("tcp-listen://:" + std::to_string(port)), SinkOptions{.queue_bytes = 16384});
+  SinkOptions queue;
+  queue.queue_bytes = 16384;
+  auto sink = open_sink(Endpoint::parse("tcp-listen://:" + std::to_string(port)), queue);
   const int stalled = connect_from("127.0.0.1", port, 4096), reader = connect_from("127.0.0.1", port);
   ASSERT_GE(stalled, 0);
   ASSERT_GE(reader, 0);
