@@ -141,23 +141,25 @@ struct GuidedRecorder::Impl {
       Block& b = blocks[k];
       const bool emg = in.role() == StreamRole::emg;
       while (!in.empty()) {
-        const SampleRow& r = in.front_row();
-        const bool usable = r[0] > last_t[k] && (emg || r[2] == 1.0);
+        const double t = emg ? in.front_emg().t : in.front_imu().motion.t;
+        const bool usable = t > last_t[k] && (emg || in.front_imu().has_quat);
         if (usable) {
-          last_t[k] = r[0];
-          b.t.push_back(r[0]);
+          last_t[k] = t;
+          b.t.push_back(t);
           if (emg) {
+            const Eigen::VectorXf& x = in.front_emg().channels;
             for (int c = 0; c < o.emg_channels; ++c) {
-              const float v = float(r[kRowHeader + std::size_t(c)]);
-              b.emg.push_back(v);
-              energy_ring[energy_at * std::size_t(o.emg_channels) + std::size_t(c)] = v;
+              b.emg.push_back(x[c]);
+              energy_ring[energy_at * std::size_t(o.emg_channels) + std::size_t(c)] = x[c];
             }
             energy_at = (energy_at + 1) % (energy_ring.size() / std::size_t(o.emg_channels));
             energy_filled = std::min(energy_filled + 1, energy_ring.size() / std::size_t(o.emg_channels));
           } else {
-            b.acc.insert(b.acc.end(), &r[kRowHeader], &r[kRowHeader] + 3);
-            b.gyro.insert(b.gyro.end(), &r[kRowHeader + 3], &r[kRowHeader] + 6);
-            b.quat.insert(b.quat.end(), &r[kRowHeader + 6], &r[kRowHeader] + 10);
+            const ImuReading& r = in.front_imu();
+            b.acc.insert(b.acc.end(), r.motion.acc.data(), r.motion.acc.data() + 3);
+            b.gyro.insert(b.gyro.end(), r.motion.gyro.data(), r.motion.gyro.data() + 3);
+            const Eigen::Vector4d wxyz = r.quat.wxyz();
+            b.quat.insert(b.quat.end(), wxyz.data(), wxyz.data() + 4);
           }
           ++in_period[k];
           // Arrival, not the sample's mapped time: a device clock still being

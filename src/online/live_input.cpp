@@ -3,51 +3,51 @@
 namespace midhmi::online {
 
 LiveInput::LiveInput(StreamRole role, const std::string& url, const ReaderConfig& config, Inbox& inbox)
-    : reader_(role, url, config, inbox),
-      inbox_(inbox),
-      queue_(config.queue_samples, SampleRow(row_width(role, config.emg_channels))),
-      emg_(std::size_t(role == StreamRole::emg ? config.emg_channels : 0)) {}
+    : reader_(role, url, config, inbox), emg_(reader_.emg_samples()), imu_(reader_.imu_samples()) {}
 
 long LiveInput::collect() {
-  SampleRing& in = reader_.incoming();
-  long moved = 0;
-  while (!in.empty() && !queue_.full()) {
-    queue_.push_back() = in.front();
-    in.pop_front();
-    ++moved;
-  }
-  if (moved > 0) inbox_.room.notify_all();
-  ended_ = reader_.ended() && in.empty();
+  const std::size_t produced = emg_ ? emg_->produced() : imu_->produced();
+  const long published = long(produced - seen_);
+  seen_ = produced;
+  // Ended once the reader has and every sample it published has been taken
+  // (its last samples were published before it said so).
+  ended_ = reader_.ended() && empty();
   has_data_ = reader_.has_data();
   last_bytes_at_ = reader_.last_bytes_at();
   counters_ = reader_.counters();
-  return moved;
+  return published;
+}
+
+void LiveInput::pop_front() noexcept {
+  if (emg_) emg_->pop();
+  else imu_->pop();
+  reader_.popped();
 }
 
 Pushed LiveInput::push_front(Decoder& d) noexcept {
-  const SampleRow& r = queue_.front();
   Pushed p;
-  p.arrival = r[1];
-  p.concealed = r[2] != 0;
   switch (role()) {
-    case StreamRole::emg:
-      for (std::size_t c = 0; c < emg_.size(); ++c) emg_[c] = float(r[kRowHeader + c]);
-      p.admission = d.push_emg(r[0], emg_);
-      break;
-    case StreamRole::hand: {
-      const Eigen::Vector3d acc(r[kRowHeader], r[kRowHeader + 1], r[kRowHeader + 2]);
-      const Eigen::Vector3d gyro(r[kRowHeader + 3], r[kRowHeader + 4], r[kRowHeader + 5]);
-      const Quatd q = Quatd::from_unit_wxyz(r[kRowHeader + 6], r[kRowHeader + 7], r[kRowHeader + 8], r[kRowHeader + 9]);
-      p.admission = d.push_hand_imu(r[0], acc, gyro, r[2] != 0 ? &q : nullptr);
-      p.concealed = false;
+    case StreamRole::emg: {
+      const EmgSample& s = *emg_->front();
+      p.arrival = s.arrival;
+      p.concealed = s.concealed;
+      p.admission = d.push_emg(s.t, std::span<const float>(s.channels.data(), std::size_t(s.channels.size())));
       break;
     }
-    case StreamRole::forearm:
-      p.admission = d.push_forearm_imu(r[0], Quatd::from_unit_wxyz(r[kRowHeader + 6], r[kRowHeader + 7], r[kRowHeader + 8], r[kRowHeader + 9]));
-      p.concealed = false;
+    case StreamRole::hand: {
+      const ImuReading& r = *imu_->front();
+      p.arrival = r.arrival;
+      p.admission = d.push_hand_imu(r.motion.t, r.motion.acc, r.motion.gyro, r.has_quat ? &r.quat : nullptr);
       break;
+    }
+    case StreamRole::forearm: {
+      const ImuReading& r = *imu_->front();
+      p.arrival = r.arrival;
+      p.admission = d.push_forearm_imu(r.motion.t, r.quat);
+      break;
+    }
   }
-  queue_.pop_front();
+  pop_front();
   return p;
 }
 

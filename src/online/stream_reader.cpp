@@ -20,10 +20,6 @@ HostClock steady_host_clock() {
   return [origin] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - origin).count(); };
 }
 
-std::size_t row_width(StreamRole role, int emg_channels) noexcept {
-  return role == StreamRole::emg ? kRowHeader + std::size_t(emg_channels) : kImuRowWidth;
-}
-
 // The parsers of one connection: a reconnected sender starts afresh (its
 // sequence numbers and timestamps restart), so each link gets new ones.
 struct StreamReader::Parsers {
@@ -70,8 +66,10 @@ StreamReader::StreamReader(StreamRole role, const std::string& url, const Reader
       source_(transport::open_source(transport::Endpoint::parse(url))),
       drop_when_full_(transport::Endpoint::parse(url).kind == transport::Endpoint::Kind::udp),
       parsers_(std::make_unique<Parsers>(config_)),
-      staged_(config.queue_samples, SampleRow(row_width(role, config.emg_channels))),
-      incoming_(config.queue_samples, SampleRow(row_width(role, config.emg_channels))) {
+      emg_ring_(role == StreamRole::emg
+                    ? std::make_unique<EmgRing>(config.queue_samples, EmgSample{.channels = Eigen::VectorXf::Zero(config.emg_channels)})
+                    : nullptr),
+      imu_ring_(role == StreamRole::emg ? nullptr : std::make_unique<ImuRing>(config.queue_samples)) {
   if (config.key)
     verifier_ = std::make_unique<drivers::auth::Verifier>(
         make_verifier(*config.key, role_name(role), carrier_of(transport::Endpoint::parse(url)), config.freshness_s));
@@ -117,37 +115,38 @@ ReaderCounters StreamReader::snapshot() const noexcept {
   return c;
 }
 
-double* StreamReader::stage() {
-  if (staged_.full()) hand_over();
-  return staged_.push_back().data();
-}
-
-// Moves the staged samples to the shared ring. A byte stream waits for
-// room (its sender waits with it); a datagram link drops what does not fit.
-void StreamReader::hand_over() {
-  std::unique_lock lock(inbox_.mutex);
+// The next slot of the ring. When it is full, a byte stream waits for room
+// (its sender waits with it); a datagram link drops the sample and counts
+// it, and so does a reader that is stopping.
+template <class T>
+T* StreamReader::slot(SpscRing<T>& ring) {
   for (;;) {
-    while (!staged_.empty() && !incoming_.full()) {
-      incoming_.push_back() = staged_.front();
-      staged_.pop_front();
+    if (T* s = ring.try_slot()) return s;
+    if (drop_when_full_ || stop_) {
+      ++overflow_;
+      return nullptr;
     }
-    if (staged_.empty()) break;
-    if (drop_when_full_) {
-      overflow_ += long(staged_.size());
-      staged_.clear();
-      break;
-    }
+    std::unique_lock lock(inbox_.mutex);
+    wants_room_ = true;
+    std::atomic_thread_fence(std::memory_order_seq_cst);  // the consumer's popped() sees the flag, or this sees its pop
     inbox_.changed = true;
     inbox_.news.notify_one();
-    if (stop_) {  // stopping: what does not fit is not waited for
-      staged_.clear();
-      break;
-    }
-    inbox_.room.wait_for(lock, std::chrono::milliseconds(50));
+    inbox_.room.wait_for(lock, std::chrono::milliseconds(50), [&] { return stop_ || ring.try_slot() != nullptr; });
+    wants_room_ = false;
   }
-  has_data_ = has_data_ || !incoming_.empty();
-  inbox_.changed = true;
-  inbox_.news.notify_one();
+}
+
+template <class T>
+void StreamReader::publish(SpscRing<T>& ring) {
+  ring.publish();
+  published_ = true;
+}
+
+void StreamReader::popped() noexcept {
+  std::atomic_thread_fence(std::memory_order_seq_cst);  // the pop before the flag: see slot()
+  if (!wants_room_.load()) return;
+  std::lock_guard lock(inbox_.mutex);
+  inbox_.room.notify_all();
 }
 
 void StreamReader::say(const std::string& message) {
@@ -179,13 +178,16 @@ double StreamReader::session_time(double device_s, double arrival, bool observe)
 }
 
 void StreamReader::emit_emg(std::uint64_t device_ns, const float* values, bool concealed, double arrival) {
-  double* row = stage();
-  row[0] = session_time(double(device_ns) / 1e9, arrival, false);
-  row[1] = arrival;
-  row[2] = concealed ? 1.0 : 0.0;
-  std::copy_n(values, config_.emg_channels, row + kRowHeader);
+  const double t = session_time(double(device_ns) / 1e9, arrival, false);  // the clock moves on even when the sample is dropped
   ++samples_;
   if (concealed) ++concealed_;
+  EmgSample* s = slot(*emg_ring_);
+  if (s == nullptr) return;
+  s->t = t;
+  s->arrival = arrival;
+  s->concealed = concealed;
+  std::copy_n(values, config_.emg_channels, s->channels.data());
+  publish(*emg_ring_);
 }
 
 void StreamReader::on_emg_frame(const drivers::armband::FrameView& v, double arrival) {
@@ -292,16 +294,22 @@ void StreamReader::parse_plain(const std::uint8_t* data, std::size_t n, double a
     p.have_ticks = true;
     // ticks / 400 (not ticks * 0.0025) gives the very doubles k / 400 of a recording on the tick grid.
     const double device_s = double(total) / lp::kTicksPerSecond;
-    double* row = stage();
-    row[0] = session_time(device_s, arrival, true);
-    row[1] = arrival;
-    row[2] = quat ? 1.0 : 0.0;
-    for (std::size_t k = 0; k < 3; ++k) {
-      row[kRowHeader + k] = motion ? s.get(lp::Field::acc)[k] : 0.0;
-      row[kRowHeader + 3 + k] = motion ? s.get(lp::Field::gyro)[k] : 0.0;
-    }
-    for (std::size_t k = 0; k < 4; ++k) row[kRowHeader + 6 + k] = quat ? s.get(lp::Field::quaternion)[k] : (k == 0 ? 1.0 : 0.0);
+    const double t = session_time(device_s, arrival, true);
     ++samples_;
+    ImuReading* r = slot(*imu_ring_);
+    if (r == nullptr) return;
+    r->motion.t = t;
+    r->arrival = arrival;
+    r->has_quat = quat;
+    for (int k = 0; k < 3; ++k) {
+      r->motion.acc[k] = motion ? s.get(lp::Field::acc)[std::size_t(k)] : 0.0;
+      r->motion.gyro[k] = motion ? s.get(lp::Field::gyro)[std::size_t(k)] : 0.0;
+    }
+    const auto q = [&](std::size_t k) { return s.get(lp::Field::quaternion)[k]; };
+    // LP-BUS quaternions are unit to the float's precision; the Decoder
+    // reads them as given (as the recordings' readers do).
+    r->quat = quat ? Quatd::from_unit_wxyz(q(0), q(1), q(2), q(3)) : Quatd::identity();
+    publish(*imu_ring_);
   });
   if (p.lpbus.counters().data_undecoded > 0 && !p.lpbus.config())
     note("LP-BUS data frames before any layout: give --lpbus-config or let the sensor send its GET_CONFIG reply");
@@ -383,18 +391,19 @@ void StreamReader::run() {
           retired_.clock_jumps = 0;
       parsers_ = std::make_unique<Parsers>(config_);
     }
-    if (!staged_.empty()) hand_over();
     {
       std::lock_guard lock(inbox_.mutex);
+      if (published_) has_data_ = true;
       const bool state_change = stream_ended || (connected && !was_connected && ended_);
       if (used > 0) last_bytes_at_ = arrival;  // forged bytes do not make a silent device look alive
       if (stream_ended) ended_ = true;
       if (connected && !was_connected) ended_ = false;  // a new link: the stream is back
       counters_ = snapshot();
-      if (used > 0 || state_change) {  // a flood of forged frames does not wake the main thread
+      if (published_ || used > 0 || state_change) {  // a flood of forged frames does not wake the main thread
         inbox_.changed = true;
         inbox_.news.notify_one();
       }
+      published_ = false;
     }
     was_connected = connected && !finished;
     if (finished) break;

@@ -50,7 +50,7 @@ ReaderConfig emg_config(bool device_clock) {
 // Reads a stream until it has ended (or, given `done`, until it says
 // enough), taking every sample row; the counters as of the end.
 struct Drained {
-  std::vector<SampleRow> rows;
+  std::vector<EmgSample> samples;
   ReaderCounters counters;
 };
 Drained drain(LiveInput& in, Inbox& inbox, const std::function<bool(const Drained&)>& done = {}) {
@@ -64,7 +64,7 @@ Drained drain(LiveInput& in, Inbox& inbox, const std::function<bool(const Draine
       d.counters = in.counters();
     }
     while (!in.empty()) {
-      d.rows.push_back(in.front_row());
+      d.samples.push_back(in.front_emg());
       in.pop_front();
     }
     if (done ? done(d) : ended) break;
@@ -92,11 +92,11 @@ TEST(StreamReader, ReadsThroughBadBytesMidStreamAndCountsThem) {
   in.start();
   const Drained d = drain(in, inbox);
   in.stop();
-  ASSERT_EQ(d.rows.size(), 392u) << "every sample but the 8 of the damaged frame";
-  for (std::size_t i = 0; i < d.rows.size(); ++i) {
+  ASSERT_EQ(d.samples.size(), 392u) << "every sample but the 8 of the damaged frame";
+  for (std::size_t i = 0; i < d.samples.size(); ++i) {
     const std::size_t k = i < 200 ? i : i + 8;  // the recording's sample
-    ASSERT_EQ(d.rows[i][0], r.emg->t[k]) << "row " << i;  // device clock: the device's own times
-    for (int ch = 0; ch < 8; ++ch) ASSERT_EQ(float(d.rows[i][kRowHeader + std::size_t(ch)]), r.emg->data(Eigen::Index(k), ch));
+    ASSERT_EQ(d.samples[i].t, r.emg->t[k]) << "sample " << i;  // device clock: the device's own times
+    for (int ch = 0; ch < 8; ++ch) ASSERT_EQ(d.samples[i].channels[ch], r.emg->data(Eigen::Index(k), ch));
   }
   EXPECT_EQ(d.counters.frames_ok, 49);
   EXPECT_GE(d.counters.bytes_skipped, 777);
@@ -114,12 +114,12 @@ TEST(StreamReader, OnTheHostClockTimesIncreaseAndFollowTheArrivals) {
   in.start();
   const Drained d = drain(in, inbox);
   in.stop();
-  ASSERT_EQ(d.rows.size(), 1000u);
-  for (std::size_t i = 1; i < d.rows.size(); ++i) ASSERT_GT(d.rows[i][0], d.rows[i - 1][0]) << "row " << i;
+  ASSERT_EQ(d.samples.size(), 1000u);
+  for (std::size_t i = 1; i < d.samples.size(); ++i) ASSERT_GT(d.samples[i].t, d.samples[i - 1].t) << "sample " << i;
   // A file arrives at once: the mapped times sit at its arrival, not at the device's 0 .. 0.5 s.
-  EXPECT_GE(d.rows.back()[1], before);
-  EXPECT_NEAR(d.rows.back()[0], d.rows.back()[1], 0.5);
-  EXPECT_GT(d.rows.front()[0], before - 0.6);
+  EXPECT_GE(d.samples.back().arrival, before);
+  EXPECT_NEAR(d.samples.back().t, d.samples.back().arrival, 0.5);
+  EXPECT_GT(d.samples.front().t, before - 0.6);
 }
 
 TEST(StreamReader, ASenderThatReconnectsStartsAfreshAndLosesNothing) {
@@ -138,19 +138,72 @@ TEST(StreamReader, ASenderThatReconnectsStartsAfreshAndLosesNothing) {
       if (sink->dropped_bytes() == before) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    const std::size_t want = d.rows.size() + 200;
-    const Drained part = drain(in, inbox, [&](const Drained& x) { return d.rows.size() + x.rows.size() >= want; });
-    d.rows.insert(d.rows.end(), part.rows.begin(), part.rows.end());
+    const std::size_t want = d.samples.size() + 200;
+    const Drained part = drain(in, inbox, [&](const Drained& x) { return d.samples.size() + x.samples.size() >= want; });
+    d.samples.insert(d.samples.end(), part.samples.begin(), part.samples.end());
     d.counters = part.counters;
   }
   in.stop();
-  ASSERT_EQ(d.rows.size(), 400u);
+  ASSERT_EQ(d.samples.size(), 400u);
   // Device times restart with the second link: the reader's new parsers take them as they come.
-  EXPECT_EQ(d.rows[199][0], first.emg->t[199]);
-  EXPECT_EQ(d.rows[200][0], second.emg->t[0]);
-  EXPECT_EQ(float(d.rows[200][kRowHeader]), second.emg->data(0, 0));
+  EXPECT_EQ(d.samples[199].t, first.emg->t[199]);
+  EXPECT_EQ(d.samples[200].t, second.emg->t[0]);
+  EXPECT_EQ(d.samples[200].channels[0], second.emg->data(0, 0));
   EXPECT_EQ(d.counters.reconnects, 1);
   EXPECT_EQ(d.counters.lost, 0);
+}
+
+// A byte stream never loses a sample to a full ring: its reader waits for
+// room (here a ring of 64 for 400 samples, read at once from a file).
+TEST(StreamReader, AByteStreamWaitsForRoomInAFullRingAndLosesNothing) {
+  test::TempDir dir("online-reader-full");
+  const io::Recording r = test::small_recording(0.2, 5);
+  write_bytes(dir.path() / "emg.bin", frames_of(drivers::emg_frames(*r.emg, 8, "emg")));
+  Inbox inbox;
+  ReaderConfig c = emg_config(true);
+  c.queue_samples = 64;
+  LiveInput in(StreamRole::emg, "file://" + (dir.path() / "emg.bin").string(), c, inbox);
+  in.start();
+  const Drained d = drain(in, inbox);
+  in.stop();
+  ASSERT_EQ(d.samples.size(), 400u);
+  for (std::size_t i = 0; i < d.samples.size(); ++i) {
+    ASSERT_EQ(d.samples[i].t, r.emg->t[Eigen::Index(i)]) << "sample " << i;
+    ASSERT_EQ(d.samples[i].channels[7], r.emg->data(Eigen::Index(i), 7)) << "sample " << i;
+  }
+  EXPECT_EQ(d.counters.overflow, 0);
+}
+
+// A datagram link cannot slow its sender: what does not fit the ring is
+// dropped and counted, and every sample is either delivered or counted.
+TEST(StreamReader, ADatagramLinkDropsWhatDoesNotFitAndCountsIt) {
+  const io::Recording r = test::small_recording(0.2, 6);
+  const int port = test::free_port(SOCK_DGRAM);
+  Inbox inbox;
+  ReaderConfig c = emg_config(true);
+  c.queue_samples = 64;
+  c.reorder_window = 1;  // nothing held back: every frame reaches the ring at once
+  LiveInput in(StreamRole::emg, "udp://127.0.0.1:" + std::to_string(port), c, inbox);
+  in.start();
+  auto sink = transport::open_sink(transport::Endpoint::parse("udp://127.0.0.1:" + std::to_string(port)));
+  drivers::RecordedFrame f;
+  for (auto g = drivers::emg_frames(*r.emg, 8, "emg"); !g->done();) {
+    g->next(f);
+    sink->write(f.bytes);
+  }
+  ReaderCounters counters;
+  for (int k = 0; k < 400 && counters.samples + counters.lost * 8 < 400; ++k) {  // nothing taken until the reader has it all
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::lock_guard lock(inbox.mutex);
+    in.collect();
+    counters = in.counters();
+  }
+  in.stop();
+  const Drained d = drain(in, inbox, [](const Drained&) { return true; });
+  EXPECT_EQ(d.samples.size(), 64u) << "the ring's capacity";
+  EXPECT_EQ(d.counters.overflow, d.counters.samples - 64);
+  EXPECT_GT(d.counters.overflow, 0);
+  for (std::size_t i = 1; i < d.samples.size(); ++i) ASSERT_GT(d.samples[i].t, d.samples[i - 1].t) << "the oldest kept, in order";
 }
 
 // An IMU stream after the trip through LP-BUS frames and the driver's parser.
@@ -170,6 +223,44 @@ io::ImuStream as_lpbus_delivers(const io::ImuStream& s) {
   });
   EXPECT_EQ(k, s.size());
   return out;
+}
+
+// An IMU stream's samples arrive in the types the Decoder takes: the LP-BUS
+// values exactly (as float32 carries them), the quaternion with them.
+TEST(StreamReader, AnImuStreamDeliversItsMotionAndOrientation) {
+  test::TempDir dir("online-reader-imu");
+  const io::Recording r = test::small_recording(0.1, 7);
+  write_bytes(dir.path() / "hand.bin", frames_of(drivers::lpbus_frames(*r.imu_hand, "imu")));
+  Inbox inbox;
+  ReaderConfig c = emg_config(true);
+  c.lpbus_config = drivers::lpbus::Config::parse("0x00041806");
+  LiveInput in(StreamRole::hand, "file://" + (dir.path() / "hand.bin").string(), c, inbox);
+  in.start();
+  std::vector<ImuReading> got;
+  for (int k = 0; k < 2000; ++k) {
+    bool ended;
+    {
+      std::lock_guard lock(inbox.mutex);
+      in.collect();
+      ended = in.ended();
+    }
+    for (; !in.empty(); in.pop_front()) got.push_back(in.front_imu());
+    if (ended) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  in.stop();
+  const io::ImuStream s = as_lpbus_delivers(*r.imu_hand);
+  ASSERT_EQ(got.size(), s.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const auto k = Eigen::Index(i);
+    ASSERT_TRUE(got[i].has_quat);
+    ASSERT_EQ(got[i].motion.t, s.t[k]) << "sample " << i;
+    for (int a = 0; a < 3; ++a) {
+      ASSERT_EQ(got[i].motion.acc[a], s.acc(k, a)) << "sample " << i;
+      ASSERT_EQ(got[i].motion.gyro[a], s.gyro(k, a)) << "sample " << i;
+    }
+    for (int a = 0; a < 4; ++a) ASSERT_EQ(got[i].quat.wxyz()[a], s.quat(k, a)) << "sample " << i;
+  }
 }
 
 // The whole live path in process (readers, merge, Decoder, sinks) over a

@@ -3,14 +3,16 @@
 // parses it with the device's driver (the armband stream for the sEMG,
 // LP-BUS for the IMUs), puts each sample on the session clock (the host's,
 // through a ClockMap, or the device's own) and hands the samples to the
-// session's thread through an Inbox.
+// session's thread through one lock-free ring of typed samples (EmgSample
+// or ImuReading, in the types the Decoder's pushes take); the Inbox carries
+// the rest: news, state, messages.
 //
-// Memory is bounded: the samples wait in two fixed rings (the reader's own,
-// and the one shared through the inbox). When the session falls behind, a
-// reader of a byte stream (TCP, serial, file) stops reading until there is
-// room, so the sender is slowed down by the link's own flow control and
-// nothing is lost; a UDP reader, whose sender cannot be slowed, drops the
-// samples and counts them (ReaderCounters::overflow).
+// Memory is bounded: the samples wait in the stream's one fixed ring. When
+// the session falls behind, a reader of a byte stream (TCP, serial, file)
+// stops reading until there is room, so the sender is slowed down by the
+// link's own flow control and nothing is lost; a UDP reader, whose sender
+// cannot be slowed, drops the samples and counts them
+// (ReaderCounters::overflow).
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -24,12 +26,13 @@
 #include <vector>
 
 #include "midhmi/core/link_key.hpp"
-#include "midhmi/core/ring_buffer.hpp"
+#include "midhmi/core/spsc_ring.hpp"
 #include "midhmi/drivers/armband_stream.hpp"
 #include "midhmi/drivers/auth_verifier.hpp"
 #include "midhmi/drivers/lpbus_config.hpp"
 #include "midhmi/online/input.hpp"
 #include "midhmi/online/link_auth.hpp"
+#include "midhmi/online/live_sample.hpp"
 #include "midhmi/transport/byte_stream.hpp"
 
 namespace midhmi::online {
@@ -44,10 +47,10 @@ HostClock steady_host_clock();
 struct Inbox {
   /// Waits and timestamps with `c` (host seconds).
   explicit Inbox(HostClock c = steady_host_clock()) : clock(std::move(c)) {}
-  /// Guards `changed`, `messages` and the readers' hand-overs.
+  /// Guards `changed`, `messages` and the readers' state (not their rings, which need no lock).
   std::mutex mutex;
   std::condition_variable news;   ///< the session waits on it for samples or a state change
-  std::condition_variable room;   ///< readers wait on it for room in a full queue
+  std::condition_variable room;   ///< readers of byte streams wait on it for room in a full ring
   bool changed = false;           ///< news since the session looked
   std::vector<std::string> messages;  ///< problems worth one line each
   /// Host seconds, for arrival times.
@@ -66,7 +69,7 @@ struct ReaderConfig {
   bool device_clock = false;   ///< true: the devices' own timestamps; false: mapped onto the host clock
   drivers::lpbus::Config lpbus_config;  ///< until the stream sends a GET_CONFIG reply
   std::size_t reorder_window = 0;       ///< armband frames held back to undo reordering (0: the link's, 8 over UDP, 1 otherwise)
-  std::size_t queue_samples = 8192;     ///< samples each of the reader's two rings holds
+  std::size_t queue_samples = 8192;     ///< samples the stream's ring holds
   std::optional<LinkKey> key;           ///< the link's key: then only frames that verify reach the parsers
   /// With a key, over UDP: seconds a frame's counter may lie from this
   /// host's clock (docs/protocols.md, "Sessions").
@@ -100,21 +103,13 @@ struct ReaderCounters {
 /// that passed on this host), forward or back, has jumped.
 inline constexpr double kClockJumpS = 0.25;
 
-/// Row layout of the samples:
-///   [0] session time, [1] host time its bytes arrived, [2] flag, then values.
-/// sEMG: flag 1 for a concealed sample; values = the channels.
-/// IMU:  flag 1 when the quaternion is there; values = acc xyz, gyro xyz, quat wxyz.
-inline constexpr std::size_t kRowHeader = 3;
-/// IMU row width: header, acc, gyro, quaternion.
-inline constexpr std::size_t kImuRowWidth = kRowHeader + 10;
-/// One sample in the layout above.
-using SampleRow = std::vector<double>;
-/// The queue between a reader's thread and the session.
-using SampleRing = RingBuffer<SampleRow>;
-/// The row width of a role's samples.
-std::size_t row_width(StreamRole role, int emg_channels) noexcept;
+/// The ring between a reader's thread (the producer) and the session's (the consumer).
+///@{
+using EmgRing = SpscRing<EmgSample>;
+using ImuRing = SpscRing<ImuReading>;
+///@}
 
-/// Reads one link on its own thread and parses its bytes into timestamped sample rows.
+/// Reads one link on its own thread and parses its bytes into timestamped samples.
 class StreamReader {
  public:
   /// Opens the source (midhmi::Error naming the URL when it cannot be).
@@ -125,16 +120,23 @@ class StreamReader {
 
   /// Starts the thread (once).
   void start();
-  /// Stops and joins the thread (what it handed over stays in incoming()).
+  /// Stops and joins the thread (what it published stays in its ring).
   void stop();
 
   /// As constructed.
   StreamRole role() const noexcept { return role_; }
   /// As constructed.
   const std::string& url() const noexcept { return url_; }
+  /// The ring of an sEMG stream (nullptr for an IMU's), the session's
+  /// thread its only consumer; no lock needed.
+  EmgRing* emg_samples() noexcept { return emg_ring_.get(); }
+  /// The ring of an IMU stream (nullptr for the sEMG's).
+  ImuRing* imu_samples() noexcept { return imu_ring_.get(); }
+  /// After popping from a full ring, the consumer calls this: a byte
+  /// stream's reader may be waiting for the room (it takes the inbox lock
+  /// only then).
+  void popped() noexcept;
   // Under the inbox lock:
-  /// The rows the thread handed over; the session takes them under the inbox's mutex.
-  SampleRing& incoming() noexcept { return incoming_; }
   bool ended() const noexcept { return ended_; }          ///< link closed (or file read) and not reopened
   bool has_data() const noexcept { return has_data_; }    ///< something arrived, ever
   /// Host seconds of the last bytes received, -1 before any.
@@ -152,8 +154,10 @@ class StreamReader {
   void drop_if_nothing_verifies(std::size_t received, std::size_t used);
   void on_emg_frame(const drivers::armband::FrameView& v, double arrival);
   void emit_emg(std::uint64_t device_ns, const float* values, bool concealed, double arrival);
-  double* stage();
-  void hand_over();
+  template <class T>
+  T* slot(SpscRing<T>& ring);  // the next slot to fill, nullptr when a datagram link drops the sample
+  template <class T>
+  void publish(SpscRing<T>& ring);
   double session_time(double device_s, double arrival, bool observe);
   void say(const std::string& message);   // a message to the session, as "<stream> (<url>): ..."
   void note(const std::string& message);  // the same, once per stream
@@ -166,7 +170,10 @@ class StreamReader {
   bool drop_when_full_;
   std::unique_ptr<drivers::auth::Verifier> verifier_;  // the link's, across its connections: none replays another
   std::unique_ptr<Parsers> parsers_;
-  SampleRing staged_, incoming_;
+  std::unique_ptr<EmgRing> emg_ring_;
+  std::unique_ptr<ImuRing> imu_ring_;
+  std::atomic<bool> wants_room_{false};  // the reader waits for room in its full ring
+  bool published_ = false;               // reader thread: samples published since the last news
   std::thread thread_;
   std::atomic<bool> stop_{false};
   // Under the inbox lock:
