@@ -21,7 +21,7 @@ const std::filesystem::path& minute_file() {
     for (int i = 0; i < n; ++i) e.t.push_back(i / 2000.0);
     e.data = io::Rows<float>::Random(n, 64) * 100.0f;
     r.emg = e;
-    for (auto* imu : {&r.imu_hand, &r.imu_forearm}) {
+    for (auto* imu : {&r.hand_imu, &r.forearm_imu}) {
       io::ImuStream s;
       for (int i = 0; i < m; ++i) s.t.push_back(i / 400.0);
       s.acc = io::Rows<double>::Random(m, 3);

@@ -127,10 +127,10 @@ void armband_seeds() {
   };
   Bytes s{0x13, 5, 60};
   for (const std::uint32_t seq : {0u, 1u, 3u, 2u, 2u, 5u}) add(s, frame(StreamKind::emg, 1, seq, SampleFormat::int16, 4, 8));
-  add(s, frame(StreamKind::imu_hand, 2, 0, SampleFormat::float32, 2, 10));
+  add(s, frame(StreamKind::hand_imu, 2, 0, SampleFormat::float32, 2, 10));
   add(s, frame(StreamKind::force, 3, 0, SampleFormat::int24, 3, 1));
   add(s, {0x4D, 0x48, 0x41, 0x53, 1, 1});
-  add(s, frame(StreamKind::imu_hand, 2, 1, SampleFormat::float32, 2, 10));
+  add(s, frame(StreamKind::hand_imu, 2, 1, SampleFormat::float32, 2, 10));
   seed("armband", "streams", s);
   Bytes m{0x00, 0, 0};
   add(m, frame(StreamKind::mocap, 9, 0xFFFFFFFF, SampleFormat::float32, 1, 7));
@@ -292,7 +292,7 @@ void recording_seeds(const fs::path& tmp) {
   imu.quat = io::Rows<double>::Zero(3, 4);
   imu.quat.col(0).setOnes();
   imu.acc.col(2).setConstant(9.80665);
-  r.imu_hand = imu;
+  r.hand_imu = imu;
   io::LabelStream l;
   l.t_start = {0.0};
   l.t_end = {0.003};

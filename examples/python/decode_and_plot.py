@@ -87,8 +87,8 @@ def main():
 
     # 1. This session's q_offset from the hand IMU's orientation and the motion capture.
     options = {"pose_estimator": "ekf"}
-    if r.imu_hand is not None and r.imu_hand.quat is not None and r.mocap is not None:
-        c = midhmi.calibrate(r.imu_hand.t, r.imu_hand.quat, r.mocap.t, r.mocap.quat)
+    if r.hand_imu is not None and r.hand_imu.quat is not None and r.mocap is not None:
+        c = midhmi.calibrate(r.hand_imu.t, r.hand_imu.quat, r.mocap.t, r.mocap.quat)
         print("q_offset %s, 1-sigma %s deg, residual %.2f deg rms" % (np.round(c["q_offset"], 4), np.round(c["sigma_deg"], 4),
                                                                        c["rms_deg"]))
         options["q_offset"] = c["q_offset"]

@@ -181,7 +181,7 @@ struct DecoderOutput {
 struct DecoderStats {
   /// Samples accepted, per stream.
   ///@{
-  long emg_samples = 0, hand_samples = 0, forearm_samples = 0;
+  long emg_samples = 0, hand_imu_samples = 0, forearm_imu_samples = 0;
   ///@}
   /// Samples rejected, per stream (see Admission).
   ///@{

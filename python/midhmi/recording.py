@@ -11,7 +11,7 @@ messages, whenever a recording goes to the library (``write_recording``,
 
     r = midhmi.read_recording("S01_session1.h5")
     r.emg.t, r.emg.data             # [N], [N, C]
-    r.imu_hand.quat                 # [M, 4] or None
+    r.hand_imu.quat                 # [M, 4] or None
     midhmi.write_recording("copy.h5", r)
 """
 
@@ -137,22 +137,49 @@ class TruthStream:
             len(self.t), ", ".join(self.series) or "none", ", ".join(self.constants) or "none")
 
 
+def _renamed(old, new):
+    import warnings
+    warnings.warn("Recording.%s is now Recording.%s" % (old, new), DeprecationWarning, stacklevel=3)
+
+
 class Recording:
     """A session: the description and every stream present (None when absent)."""
 
-    def __init__(self, subject="", session="", device="", notes="", emg=None, imu_hand=None,
-                 imu_forearm=None, force=None, mocap=None, labels=None, truth=None):
+    def __init__(self, subject="", session="", device="", notes="", emg=None, hand_imu=None,
+                 forearm_imu=None, force=None, mocap=None, labels=None, truth=None):
         self.subject = str(subject)
         self.session = str(session)
         self.device = str(device)
         self.notes = str(notes)
         self.emg = emg
-        self.imu_hand = imu_hand
-        self.imu_forearm = imu_forearm
+        self.hand_imu = hand_imu
+        self.forearm_imu = forearm_imu
         self.force = force
         self.mocap = mocap
         self.labels = labels
         self.truth = truth
+
+    # The names before every part of midhmi called the IMUs one way; they
+    # still work, with a DeprecationWarning, and go in a later release.
+    @property
+    def imu_hand(self):
+        _renamed("imu_hand", "hand_imu")
+        return self.hand_imu
+
+    @imu_hand.setter
+    def imu_hand(self, value):
+        _renamed("imu_hand", "hand_imu")
+        self.hand_imu = value
+
+    @property
+    def imu_forearm(self):
+        _renamed("imu_forearm", "forearm_imu")
+        return self.forearm_imu
+
+    @imu_forearm.setter
+    def imu_forearm(self, value):
+        _renamed("imu_forearm", "forearm_imu")
+        self.forearm_imu = value
 
     def streams(self):
         """The names of the streams present, in file order (io::streams_in)."""

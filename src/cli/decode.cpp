@@ -99,7 +99,7 @@ int run_decode(int argc, char** argv) {
   const auto model_path = args.get_optional("model") ? std::filesystem::path(args.get("model"))
                                                      : models::default_model_for(r.emg ? r.emg->channels() : 0);
   DecoderOptions options = decoder_options(args);
-  options.hand_pose = r.imu_hand && r.imu_hand->size() > 0;  // a recording without a hand IMU: gesture and grip only
+  options.hand_pose = r.hand_imu && r.hand_imu->size() > 0;  // a recording without a hand IMU: gesture and grip only
   Decoder d = Decoder::from_file(model_path, options);
   const std::vector<std::string> header = decoder::output_columns(d.class_names());
   OutputFile out(args.get("out"));

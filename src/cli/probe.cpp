@@ -159,10 +159,10 @@ std::string armband_column(drivers::armband::StreamKind kind, std::size_t channe
   static const char* const mocap[] = {"pos_x", "pos_y", "pos_z", "mocap_qw", "mocap_qx", "mocap_qy", "mocap_qz"};
   switch (kind) {
     case StreamKind::emg: return "emg_" + std::to_string(c);
-    case StreamKind::imu_hand:
+    case StreamKind::hand_imu:
       if (channels == 10) return imu[c];
       break;
-    case StreamKind::imu_forearm:
+    case StreamKind::forearm_imu:
       if (channels == 10) return std::string("forearm_") + imu[c];
       break;
     case StreamKind::force:
@@ -231,7 +231,7 @@ int run_probe(int argc, char** argv) {
           "  myo-emg  timestamp_s, emg_0..emg_7 (raw int8 counts; two rows per notification)\n"
           "  myo-imu  timestamp_s, gyro_x.. (rad/s), acc_x.. (m/s^2), qw, qx, qy, qz\n"
           "  armband  timestamp_s (device time), stream, sequence, then the channels: emg_<i>; acc_x.. gyro_x.. qw..\n"
-          "           (imu_hand), forearm_acc_x.. (imu_forearm), force, pos_x.. mocap_qw.. (mocap), or <kind>_<i>\n"
+          "           (hand_imu), forearm_acc_x.. (forearm_imu), force, pos_x.. mocap_qw.. (mocap), or <kind>_<i>\n"
           "Example:\n"
           "  midhmi probe --protocol lpbus --input capture.bin --lpbus-config 0x00441004");
   if (!args.parse(argc, argv, std::cout)) return 0;

@@ -185,8 +185,8 @@ int run_record(int argc, char** argv) {
   stop_on_signals();
   const online::GuidedResult r = recorder.run(&stop_requested());
   std::cerr << "midhmi record: " << (r.completed ? "complete" : "stopped early") << ": labels=" << r.labels.size()
-            << " gaps=" << r.gaps.size() << " emg_samples=" << r.emg_samples << " hand_samples=" << r.hand_samples
-            << " forearm_samples=" << r.forearm_samples << " dropped=" << r.dropped << " file=" << args.get("out") << "\n";
+            << " gaps=" << r.gaps.size() << " emg_samples=" << r.emg_samples << " hand_imu_samples=" << r.hand_imu_samples
+            << " forearm_imu_samples=" << r.forearm_imu_samples << " dropped=" << r.dropped << " file=" << args.get("out") << "\n";
   if (o.refine_onsets) {
     long moved = 0;
     double shift = 0;

@@ -116,7 +116,7 @@ int run_replay(int argc, char** argv) {
     if (emg_url || hand_url || fore_url) throw UsageError("--to replaces --emg, --hand-imu and --forearm-imu: give one or the other");
     emg_url = shifted_port(*to, 0);
     hand_url = shifted_port(*to, 1);
-    if (r.imu_forearm && r.imu_forearm->size() > 0) fore_url = shifted_port(*to, 2);
+    if (r.forearm_imu && r.forearm_imu->size() > 0) fore_url = shifted_port(*to, 2);
   }
   if (!emg_url && !hand_url && !fore_url) throw UsageError("nothing to send: give --to, or at least one of --emg, --hand-imu, --forearm-imu");
 
@@ -143,13 +143,13 @@ int run_replay(int argc, char** argv) {
     if (!r.emg || r.emg->size() == 0) throw InputError(recording_path + ": no sEMG to send to --emg");
     return drivers::emg_frames(*r.emg, int(block), recording_path + ": stream 'emg'");
   });
-  add("hand", hand_url, "hand-imu", [&] {
-    if (!r.imu_hand || r.imu_hand->size() == 0) throw InputError(recording_path + ": no hand IMU to send to --hand-imu");
-    return drivers::lpbus_frames(*r.imu_hand, recording_path + ": stream 'imu_hand'");
+  add("hand_imu", hand_url, "hand-imu", [&] {
+    if (!r.hand_imu || r.hand_imu->size() == 0) throw InputError(recording_path + ": no hand IMU to send to --hand-imu");
+    return drivers::lpbus_frames(*r.hand_imu, recording_path + ": stream 'hand_imu'");
   });
-  add("forearm", fore_url, "forearm-imu", [&] {
-    if (!r.imu_forearm || r.imu_forearm->size() == 0) throw InputError(recording_path + ": no forearm IMU to send to --forearm-imu");
-    return drivers::lpbus_frames(*r.imu_forearm, recording_path + ": stream 'imu_forearm'");
+  add("forearm_imu", fore_url, "forearm-imu", [&] {
+    if (!r.forearm_imu || r.forearm_imu->size() == 0) throw InputError(recording_path + ": no forearm IMU to send to --forearm-imu");
+    return drivers::lpbus_frames(*r.forearm_imu, recording_path + ": stream 'forearm_imu'");
   });
 
   std::optional<std::ofstream> drop_log;

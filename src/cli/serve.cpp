@@ -119,8 +119,8 @@ int run_serve(int argc, char** argv) {
     session.add_stream(role, url, c);
   };
   add(online::StreamRole::emg, args.get("emg"), "emg");
-  if (auto h = args.get_optional("hand-imu")) add(online::StreamRole::hand, *h, "hand-imu");
-  if (auto f = args.get_optional("forearm-imu")) add(online::StreamRole::forearm, *f, "forearm-imu");
+  if (auto h = args.get_optional("hand-imu")) add(online::StreamRole::hand_imu, *h, "hand-imu");
+  if (auto f = args.get_optional("forearm-imu")) add(online::StreamRole::forearm_imu, *f, "forearm-imu");
   if (const std::string w = online::unauthenticated_links_warning(plain, sink && !commands_key); !w.empty())
     std::cerr << "midhmi serve: " << w << "\n";  // once, at the start
 

@@ -394,7 +394,7 @@ Admission Decoder::push_hand_imu(double t, const Eigen::Vector3d& acc, const Eig
   const Quatd q = quat ? quat->renormalized() : Quatd();
   if (quat) d.aligner->push_hand(t, q);
   d.last_hand_t = t;
-  ++d.stats.hand_samples;
+  ++d.stats.hand_imu_samples;
   ImuSample s;
   s.t = t;
   s.acc = acc;
@@ -417,7 +417,7 @@ Admission Decoder::push_forearm_imu(double t, const Quatd& quat) noexcept {
   }
   d.aligner->push_forearm(t, quat.renormalized());
   d.last_fore_t = t;
-  ++d.stats.forearm_samples;
+  ++d.stats.forearm_imu_samples;
   d.see(t);
   d.advance(d.newest_t);
   return a;

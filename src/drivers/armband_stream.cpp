@@ -39,8 +39,8 @@ bool fields_valid(const Header& h, std::size_t max_payload) noexcept {
 std::string_view to_string(StreamKind kind) noexcept {
   switch (kind) {
     case StreamKind::emg: return "emg";
-    case StreamKind::imu_hand: return "imu_hand";
-    case StreamKind::imu_forearm: return "imu_forearm";
+    case StreamKind::hand_imu: return "hand_imu";
+    case StreamKind::forearm_imu: return "forearm_imu";
     case StreamKind::force: return "force";
     case StreamKind::mocap: return "mocap";
     case StreamKind::other: return "other";

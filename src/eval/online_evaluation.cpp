@@ -95,7 +95,7 @@ OnlineEvaluation evaluate_online(const std::filesystem::path& model, const Onlin
       for (const auto& v : o.variants) {
         DecoderOptions options = v.options;
         if (q_offset && !options.q_offset) options.q_offset = q_offset;
-        options.hand_pose = r.imu_hand && r.imu_hand->size() > 0;
+        options.hand_pose = r.hand_imu && r.hand_imu->size() > 0;
         Decoder d(models::Model<float>::from_file(file), options);
         std::vector<DecodedWindow> kept;
         online::play_recording(d, r, [&](const DecoderOutput& out) { kept.push_back(DecodedWindow::of(out)); }, "simulated session");

@@ -18,8 +18,8 @@ calib::OrientationSeries first_seconds(const std::vector<double>& t, const io::R
 }  // namespace
 
 std::optional<Quatd> session_q_offset(const io::Recording& r, double seconds) {
-  if (!r.imu_hand || !r.imu_hand->has_quat() || !r.mocap || r.mocap->size() == 0) return std::nullopt;
-  return calib::calibrate(first_seconds(r.imu_hand->t, r.imu_hand->quat, seconds), first_seconds(r.mocap->t, r.mocap->quat, seconds))
+  if (!r.hand_imu || !r.hand_imu->has_quat() || !r.mocap || r.mocap->size() == 0) return std::nullopt;
+  return calib::calibrate(first_seconds(r.hand_imu->t, r.hand_imu->quat, seconds), first_seconds(r.mocap->t, r.mocap->quat, seconds))
       .q_offset;
 }
 

@@ -22,7 +22,15 @@
 namespace midhmi::io {
 namespace {
 
-constexpr std::array<const char*, 7> kStreams{"emg", "imu_hand", "imu_forearm", "force", "mocap", "labels", "truth"};
+constexpr std::array<const char*, 7> kStreams{"emg", "hand_imu", "forearm_imu", "force", "mocap", "labels", "truth"};
+
+// A stream's group name in a file of `version`: version 1 called the IMUs
+// imu_hand and imu_forearm (before every part of midhmi used one name).
+std::string group_name(const std::string& stream, std::int64_t version) {
+  if (version == 1 && stream == "hand_imu") return "imu_hand";
+  if (version == 1 && stream == "forearm_imu") return "imu_forearm";
+  return stream;
+}
 
 // What the superblock says, read by hand: HDF5 has no call that tells
 // whether a file was closed before opening it.
@@ -100,15 +108,17 @@ class Reader {
     Recording r;
     read_root(r);
     if (auto g = group("emg")) r.emg = read_emg(g.get());
-    if (auto g = group("imu_hand")) r.imu_hand = read_imu(g.get(), "imu_hand");
-    if (auto g = group("imu_forearm")) r.imu_forearm = read_imu(g.get(), "imu_forearm");
+    for (auto [stream, imu] : {std::pair{"hand_imu", &r.hand_imu}, std::pair{"forearm_imu", &r.forearm_imu}}) {
+      const std::string name = group_name(stream, version_);  // messages name the group as the file has it
+      if (auto g = group(name)) *imu = read_imu(g.get(), name);
+    }
     if (auto g = group("force")) r.force = read_force(g.get());
     if (auto g = group("mocap")) r.mocap = read_mocap(g.get());
     if (auto g = group("labels")) r.labels = read_labels(g.get());
     if (auto g = group("truth")) r.truth = read_truth(g.get());
     for (const auto& name : h5::link_names(file_.get(), "/", where_)) {
-      if (std::find(kStreams.begin(), kStreams.end(), name) == kStreams.end())
-        warn("ignored '/" + name + "' (not a stream of format version 1)");
+      const bool known = std::any_of(kStreams.begin(), kStreams.end(), [&](const char* s) { return group_name(s, version_) == name; });
+      if (!known) warn("ignored '/" + name + "' (not a stream of format version " + std::to_string(version_) + ")");
     }
     validate_recording(r, path);
     return r;
@@ -119,6 +129,7 @@ class Reader {
   std::vector<std::string>* warnings_;
   h5::File file_;
   bool cut_ = false;  // the writer did not close the file
+  std::int64_t version_ = kRecordingVersion;  // the file's
   std::uintmax_t size_ = 0;
 
   const std::string& src() const { return where_.file; }
@@ -175,9 +186,10 @@ class Reader {
       bad("root attribute 'format' is '" + *format + "', expected '" + std::string(kRecordingFormat) + "'");
     const auto version = h5::read_integer_attr(root, "version", "root attribute 'version'", where_);
     if (!version) bad("missing root attribute 'version'");
-    if (*version != kRecordingVersion)
-      bad(std::string("version ").append(std::to_string(*version)) + " is not supported (this reader knows version " +
-          std::to_string(kRecordingVersion) + ")");
+    if (*version < kOldestRecordingVersion || *version > kRecordingVersion)
+      bad(std::string("version ").append(std::to_string(*version)) + " is not supported (this reader knows versions " +
+          std::to_string(kOldestRecordingVersion) + " to " + std::to_string(kRecordingVersion) + ")");
+    version_ = *version;
     const auto text = [&](const char* name) {
       return h5::read_string_attr(root, name, std::string("root attribute '").append(name) + "'", where_).value_or("");
     };

@@ -199,8 +199,8 @@ const Stream& present(const std::optional<Stream>& s, const Recording& r, std::s
 void validate_recording(const Recording& r, const std::filesystem::path& source) {
   const std::string src = source.string();
   if (r.emg) validate(StreamCheck{src, "emg"}, *r.emg);
-  if (r.imu_hand) validate(StreamCheck{src, "imu_hand"}, *r.imu_hand);
-  if (r.imu_forearm) validate(StreamCheck{src, "imu_forearm"}, *r.imu_forearm);
+  if (r.hand_imu) validate(StreamCheck{src, "hand_imu"}, *r.hand_imu);
+  if (r.forearm_imu) validate(StreamCheck{src, "forearm_imu"}, *r.forearm_imu);
   if (r.force) validate(StreamCheck{src, "force"}, *r.force);
   if (r.mocap) validate(StreamCheck{src, "mocap"}, *r.mocap);
   if (r.labels) validate(StreamCheck{src, "labels"}, *r.labels);
@@ -210,8 +210,8 @@ void validate_recording(const Recording& r, const std::filesystem::path& source)
 std::vector<std::string> streams_in(const Recording& r) {
   std::vector<std::string> names;
   if (r.emg) names.emplace_back("emg");
-  if (r.imu_hand) names.emplace_back("imu_hand");
-  if (r.imu_forearm) names.emplace_back("imu_forearm");
+  if (r.hand_imu) names.emplace_back("hand_imu");
+  if (r.forearm_imu) names.emplace_back("forearm_imu");
   if (r.force) names.emplace_back("force");
   if (r.mocap) names.emplace_back("mocap");
   if (r.labels) names.emplace_back("labels");
@@ -224,9 +224,9 @@ const EmgStream& require_emg(const Recording& r, const std::filesystem::path& so
 }
 
 const ImuStream& require_imu(const Recording& r, std::string_view name, const std::filesystem::path& source) {
-  if (name != "imu_hand" && name != "imu_forearm")
-    throw ConfigError(std::string("unknown IMU stream '").append(name) + "' (expected 'imu_hand' or 'imu_forearm')");
-  return present(name == "imu_hand" ? r.imu_hand : r.imu_forearm, r, name, source);
+  if (name != "hand_imu" && name != "forearm_imu")
+    throw ConfigError(std::string("unknown IMU stream '").append(name) + "' (expected 'hand_imu' or 'forearm_imu')");
+  return present(name == "hand_imu" ? r.hand_imu : r.forearm_imu, r, name, source);
 }
 
 const ForceStream& require_force(const Recording& r, const std::filesystem::path& source) {

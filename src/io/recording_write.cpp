@@ -15,8 +15,8 @@ void write_recording(const std::filesystem::path& path, const Recording& r) {
   try {
     RecordingWriter w(partial, RecordingInfo{r.subject, r.session, r.device, r.notes}, RecordingWriter::Mode::whole);
     if (r.emg) w.declare_emg(r.emg->channels(), r.emg->rate_hz, r.emg->layout, r.emg->pitch_mm);
-    for (const auto* name : {"imu_hand", "imu_forearm"}) {
-      const auto& imu = std::string_view(name) == "imu_hand" ? r.imu_hand : r.imu_forearm;
+    for (const auto* name : {"hand_imu", "forearm_imu"}) {
+      const auto& imu = std::string_view(name) == "hand_imu" ? r.hand_imu : r.forearm_imu;
       if (imu) w.declare_imu(name, imu->rate_hz, imu->gravity, imu->has_acc(), imu->has_gyro(), imu->has_quat());
     }
     if (r.force) w.declare_force(r.force->rate_hz);
@@ -25,8 +25,8 @@ void write_recording(const std::filesystem::path& path, const Recording& r) {
     if (r.labels) w.write_labels(*r.labels);
 
     if (r.emg) w.append_emg(r.emg->t, r.emg->data);
-    for (const auto* name : {"imu_hand", "imu_forearm"}) {
-      const auto& imu = std::string_view(name) == "imu_hand" ? r.imu_hand : r.imu_forearm;
+    for (const auto* name : {"hand_imu", "forearm_imu"}) {
+      const auto& imu = std::string_view(name) == "hand_imu" ? r.hand_imu : r.forearm_imu;
       if (imu) w.append_imu(name, imu->t, imu->acc, imu->gyro, imu->quat);
     }
     if (r.force) w.append_force(r.force->t, r.force->value);

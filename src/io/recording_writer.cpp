@@ -352,9 +352,9 @@ void RecordingWriter::declare_imu(std::string_view name, double rate_hz, Gravity
                                   bool quat) {
   const h5::QuietErrors quiet;
   Impl& w = *impl_;
-  if (name != "imu_hand" && name != "imu_forearm")
+  if (name != "hand_imu" && name != "forearm_imu")
     w.misuse(std::string("declare_imu: unknown IMU stream '").append(name) +
-             "' (expected 'imu_hand' or 'imu_forearm')");
+             "' (expected 'hand_imu' or 'forearm_imu')");
   Stream& s = w.declare_sampled("declare_imu", name, rate_hz, 4 * sizeof(double));
   if (acc) {
     Column& c = w.add_f64(s, "acc", 3, true);

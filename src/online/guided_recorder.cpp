@@ -69,8 +69,8 @@ struct GuidedRecorder::Impl {
       inputs.push_back(std::make_unique<LiveInput>(role, url, c, inbox));
     };
     add(StreamRole::emg, s.emg, s.emg_key);
-    add(StreamRole::hand, s.hand, s.hand_key);
-    add(StreamRole::forearm, s.forearm, s.forearm_key);
+    add(StreamRole::hand_imu, s.hand, s.hand_key);
+    add(StreamRole::forearm_imu, s.forearm, s.forearm_key);
     blocks.resize(inputs.size());
     last_t.assign(inputs.size(), -1e300);
     last_seen.assign(inputs.size(), -1);
@@ -78,8 +78,8 @@ struct GuidedRecorder::Impl {
     in_period.assign(inputs.size(), 0);
     writer.emplace(out, info_for(o, schedule.protocol(), s));
     writer->declare_emg(o.emg_channels, o.emg_rate_hz, o.emg_layout);
-    if (!s.hand.empty()) writer->declare_imu("imu_hand", o.imu_rate_hz, GravityMode::included, true, true, true);
-    if (!s.forearm.empty()) writer->declare_imu("imu_forearm", o.imu_rate_hz, GravityMode::included, true, true, true);
+    if (!s.hand.empty()) writer->declare_imu("hand_imu", o.imu_rate_hz, GravityMode::included, true, true, true);
+    if (!s.forearm.empty()) writer->declare_imu("forearm_imu", o.imu_rate_hz, GravityMode::included, true, true, true);
     writer->declare_labels(o.label_names);
     const std::size_t window = std::size_t(std::max(1.0, std::round(0.1 * o.emg_rate_hz)));  // 100 ms
     energy_ring.assign(window * std::size_t(o.emg_channels), 0.0f);
@@ -90,7 +90,7 @@ struct GuidedRecorder::Impl {
     io::RecordingInfo i = o.info;
     i.device = "emg " + s.emg + (s.hand.empty() ? "" : "; hand IMU " + s.hand) + (s.forearm.empty() ? "" : "; forearm IMU " + s.forearm);
     nlohmann::ordered_json notes = {{"guided_recording", {{"protocol", nlohmann::json::parse(p.to_json())},
-                                                          {"devices", {{"emg", s.emg}, {"imu_hand", s.hand}, {"imu_forearm", s.forearm}}},
+                                                          {"devices", {{"emg", s.emg}, {"hand_imu", s.hand}, {"forearm_imu", s.forearm}}},
                                                           {"labels", "cues"}}}};
     if (!o.info.notes.empty()) notes["notes"] = o.info.notes;
     i.notes = notes.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);  // a URL need not be UTF-8
@@ -127,7 +127,7 @@ struct GuidedRecorder::Impl {
     return changes;
   }
 
-  const char* stream_name(StreamRole r) const { return r == StreamRole::emg ? "emg" : r == StreamRole::hand ? "imu_hand" : "imu_forearm"; }
+  const char* stream_name(StreamRole r) const { return r == StreamRole::emg ? "emg" : r == StreamRole::hand_imu ? "hand_imu" : "forearm_imu"; }
 
   // Moves what the readers have delivered into the blocks.
   void collect(double now) {
@@ -326,7 +326,7 @@ GuidedResult GuidedRecorder::run(const std::atomic<bool>* stop) {
   if (m.o.refine_onsets) result.onsets = m.refine();
   for (std::size_t k = 0; k < m.inputs.size(); ++k) {
     const StreamRole r = m.inputs[k]->role();
-    (r == StreamRole::emg ? result.emg_samples : r == StreamRole::hand ? result.hand_samples : result.forearm_samples) = m.written[k];
+    (r == StreamRole::emg ? result.emg_samples : r == StreamRole::hand_imu ? result.hand_imu_samples : result.forearm_imu_samples) = m.written[k];
   }
   result.dropped = m.dropped;
   result.labels = m.schedule.labels();

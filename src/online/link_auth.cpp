@@ -12,8 +12,8 @@ namespace auth = drivers::auth;
 
 LinkIdentity link_identity(const std::string& stream) {
   if (stream == "emg") return {auth::links::emg, auth::Content::armband};
-  if (stream == "hand") return {auth::links::hand_imu, auth::Content::lpbus};
-  if (stream == "forearm") return {auth::links::forearm_imu, auth::Content::lpbus};
+  if (stream == "hand_imu") return {auth::links::hand_imu, auth::Content::lpbus};
+  if (stream == "forearm_imu") return {auth::links::forearm_imu, auth::Content::lpbus};
   if (stream == "commands") return {auth::links::commands, auth::Content::json_lines};
   throw ConfigError("no authenticated link for stream '" + stream + "'");
 }

@@ -34,13 +34,13 @@ Pushed LiveInput::push_front(Decoder& d) noexcept {
       p.admission = d.push_emg(s.t, std::span<const float>(s.channels.data(), std::size_t(s.channels.size())));
       break;
     }
-    case StreamRole::hand: {
+    case StreamRole::hand_imu: {
       const ImuReading& r = *imu_->front();
       p.arrival = r.arrival;
       p.admission = d.push_hand_imu(r.motion.t, r.motion.acc, r.motion.gyro, r.has_quat ? &r.quat : nullptr);
       break;
     }
-    case StreamRole::forearm: {
+    case StreamRole::forearm_imu: {
       const ImuReading& r = *imu_->front();
       p.arrival = r.arrival;
       p.admission = d.push_forearm_imu(r.motion.t, r.quat);

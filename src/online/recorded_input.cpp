@@ -47,7 +47,7 @@ class RecordedEmg final : public RecordedInput {
 
 class RecordedHand final : public RecordedInput {
  public:
-  RecordedHand(const io::ImuStream& s, const std::string& source) : RecordedInput(StreamRole::hand, s.t, source + ":imu_hand"), s_(s) {}
+  RecordedHand(const io::ImuStream& s, const std::string& source) : RecordedInput(StreamRole::hand_imu, s.t, source + ":hand_imu"), s_(s) {}
 
  private:
   Admission push(Decoder& d, std::size_t ih) noexcept override {
@@ -63,7 +63,7 @@ class RecordedHand final : public RecordedInput {
 class RecordedForearm final : public RecordedInput {
  public:
   RecordedForearm(const io::ImuStream& s, const std::string& source)
-      : RecordedInput(StreamRole::forearm, s.t, source + ":imu_forearm"), s_(s) {}
+      : RecordedInput(StreamRole::forearm_imu, s.t, source + ":forearm_imu"), s_(s) {}
 
  private:
   Admission push(Decoder& d, std::size_t ih) noexcept override {
@@ -84,14 +84,14 @@ std::vector<std::unique_ptr<Input>> recorded_inputs(const io::Recording& r, cons
   if (std::abs(r.emg->rate_hz - model_rate) > 1e-6 * model_rate)
     throw InputError(source + ": stream 'emg' is at " + std::to_string(r.emg->rate_hz) + " Hz, the model's windows at " +
                      std::to_string(model_rate) + " Hz");
-  const bool hand = r.imu_hand && r.imu_hand->size() > 0, fore = r.imu_forearm && r.imu_forearm->has_quat();
-  if (hand && (!r.imu_hand->has_acc() || !r.imu_hand->has_gyro()))
-    throw InputError(source + ": stream 'imu_hand' needs 'acc' and 'gyro' for the hand pose");
+  const bool hand = r.hand_imu && r.hand_imu->size() > 0, fore = r.forearm_imu && r.forearm_imu->has_quat();
+  if (hand && (!r.hand_imu->has_acc() || !r.hand_imu->has_gyro()))
+    throw InputError(source + ": stream 'hand_imu' needs 'acc' and 'gyro' for the hand pose");
   // In this order: on equal times the sEMG goes first, then the hand, then the forearm.
   std::vector<std::unique_ptr<Input>> in;
   in.push_back(std::make_unique<RecordedEmg>(*r.emg, source));
-  if (hand) in.push_back(std::make_unique<RecordedHand>(*r.imu_hand, source));
-  if (fore) in.push_back(std::make_unique<RecordedForearm>(*r.imu_forearm, source));
+  if (hand) in.push_back(std::make_unique<RecordedHand>(*r.hand_imu, source));
+  if (fore) in.push_back(std::make_unique<RecordedForearm>(*r.forearm_imu, source));
   return in;
 }
 

@@ -64,7 +64,7 @@ std::string summary_line(const SessionStatus& s, const std::vector<std::pair<std
 std::string status_json(const SessionStatus& s) {
   const DecoderStats& d = s.decoder;
   const auto refused = [&](StreamRole r) {
-    return r == StreamRole::emg ? d.rejected_emg : r == StreamRole::hand ? d.rejected_hand : d.rejected_forearm;
+    return r == StreamRole::emg ? d.rejected_emg : r == StreamRole::hand_imu ? d.rejected_hand : d.rejected_forearm;
   };
   const auto ms = [](double v) { return std::isfinite(v) ? nlohmann::json(std::round(v * 1e5) / 100) : nlohmann::json(nullptr); };
   nlohmann::ordered_json links = nlohmann::ordered_json::array();

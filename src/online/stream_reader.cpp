@@ -265,10 +265,10 @@ void StreamReader::parse_plain(const std::uint8_t* data, std::size_t n, double a
   }
   p.lpbus.feed(bytes, [&](const lp::Sample& s) {
     const bool motion = s.has(lp::Field::acc) && s.has(lp::Field::gyro), quat = s.has(lp::Field::quaternion);
-    if (role_ == StreamRole::hand ? !motion : !quat) {
+    if (role_ == StreamRole::hand_imu ? !motion : !quat) {
       ++unusable_;
       note("LP-BUS data frames carry " + s.config.describe() + "; the " +
-           (role_ == StreamRole::hand ? std::string("hand pose needs the gyroscope and accelerometer")
+           (role_ == StreamRole::hand_imu ? std::string("hand pose needs the gyroscope and accelerometer")
                                       : std::string("wrist needs the quaternion")) + "; they are dropped");
       return;
     }

@@ -147,7 +147,7 @@ struct PyDecoder {
   void new_session() {
     session.reset();
     session = std::make_unique<online::Session>(decoder);
-    for (auto role : {online::StreamRole::emg, online::StreamRole::hand, online::StreamRole::forearm}) {
+    for (auto role : {online::StreamRole::emg, online::StreamRole::hand_imu, online::StreamRole::forearm_imu}) {
       auto slot = std::make_unique<BlockSlot>(role);
       slots[int(role)] = slot.get();
       session->add_input(std::move(slot));
@@ -208,16 +208,16 @@ py::dict push_block(PyDecoder& self, const io::Recording& block) {
     for (auto& in : online::recorded_inputs(block, self.decoder, "push")) {
       const int role = int(in->role());
       logs[role].reserve(role == int(online::StreamRole::emg)    ? block.emg->size()
-                         : role == int(online::StreamRole::hand) ? block.imu_hand->size()
-                                                                 : block.imu_forearm->size());
+                         : role == int(online::StreamRole::hand_imu) ? block.hand_imu->size()
+                                                                 : block.forearm_imu->size());
       self.slots[role]->load(std::move(in), &logs[role]);
     }
     self.session->play(/*flush=*/false);
   }
   py::dict out;
   if (block.emg->size() > 0) out["emg"] = vector_array(logs[0]);
-  if (block.imu_hand) out["imu_hand"] = vector_array(logs[1]);
-  if (block.imu_forearm) out["imu_forearm"] = vector_array(logs[2]);
+  if (block.hand_imu) out["hand_imu"] = vector_array(logs[1]);
+  if (block.forearm_imu) out["forearm_imu"] = vector_array(logs[2]);
   return out;
 }
 
@@ -272,7 +272,7 @@ io::ImuStream forearm_stream(py::handle t_obj, py::handle quat, const std::strin
 
 py::dict stats_dict(const DecoderStats& s) {
   py::dict d;
-  d["emg_samples"] = s.emg_samples, d["hand_samples"] = s.hand_samples, d["forearm_samples"] = s.forearm_samples;
+  d["emg_samples"] = s.emg_samples, d["hand_imu_samples"] = s.hand_imu_samples, d["forearm_imu_samples"] = s.forearm_imu_samples;
   d["rejected_emg"] = s.rejected_emg, d["rejected_hand"] = s.rejected_hand, d["rejected_forearm"] = s.rejected_forearm;
   d["windows"] = s.windows, d["invalid_windows"] = s.invalid_windows, d["holds"] = s.holds;
   d["dropped_outputs"] = s.dropped_outputs, d["gaps"] = s.gaps;
@@ -289,7 +289,7 @@ constexpr const char* kDecoderDoc = R"(The Decoder (docs/decoder.md): a model fi
 
     d = midhmi.Decoder("model.safetensors", pose_estimator="ekf")
     out = d.decode("session.h5")            # the columns of `midhmi decode`, as arrays
-    d.push(emg=midhmi.EmgStream(t, x, rate_hz=d.emg_rate_hz), imu_hand=..., imu_forearm=...)
+    d.push(emg=midhmi.EmgStream(t, x, rate_hz=d.emg_rate_hz), hand_imu=..., forearm_imu=...)
     o = d.poll()                              # a DecoderOutput, or None
 
 Options (keyword arguments, the C++ DecoderOptions' fields):
@@ -338,19 +338,19 @@ void bind_decoder(py::module_& m) {
           py::arg("model"), "The same as Decoder(model, **options).")
       .def(
           "push",
-          [](PyDecoder& self, py::handle emg, py::handle imu_hand, py::handle imu_forearm) {
+          [](PyDecoder& self, py::handle emg, py::handle hand_imu, py::handle forearm_imu) {
             io::Recording r = empty_block(self);
             py::object recording = py::module_::import("midhmi.recording").attr("Recording")();
             recording.attr("emg") = emg;
-            recording.attr("imu_hand") = imu_hand;
-            recording.attr("imu_forearm") = imu_forearm;
+            recording.attr("hand_imu") = hand_imu;
+            recording.attr("forearm_imu") = forearm_imu;
             io::Recording given = recording_from_python(recording, "push");
             if (given.emg) r.emg = std::move(given.emg);
-            r.imu_hand = std::move(given.imu_hand);
-            r.imu_forearm = std::move(given.imu_forearm);
+            r.hand_imu = std::move(given.hand_imu);
+            r.forearm_imu = std::move(given.forearm_imu);
             return push_block(self, r);
           },
-          py::arg("emg") = py::none(), py::arg("imu_hand") = py::none(), py::arg("imu_forearm") = py::none(),
+          py::arg("emg") = py::none(), py::arg("hand_imu") = py::none(), py::arg("forearm_imu") = py::none(),
           "Pushes blocks of samples of the streams given (midhmi.EmgStream at the model's rate, midhmi.ImuStream) in time\n"
           "order across the streams, through the session merge of `midhmi decode` (on equal times sEMG, then hand, then\n"
           "forearm), polling the Decoder after each push; the outputs wait for poll()/poll_all(). The arrays are checked as a\n"
@@ -369,8 +369,8 @@ void bind_decoder(py::module_& m) {
           "push_hand_imu",
           [](PyDecoder& self, py::handle t, py::handle acc, py::handle gyro, py::handle quat) {
             io::Recording r = empty_block(self);
-            r.imu_hand = hand_stream(t, acc, gyro, quat, "Decoder.push_hand_imu");
-            return py::object(push_block(self, r)["imu_hand"]);
+            r.hand_imu = hand_stream(t, acc, gyro, quat, "Decoder.push_hand_imu");
+            return py::object(push_block(self, r)["hand_imu"]);
           },
           py::arg("t"), py::arg("acc"), py::arg("gyro"), py::arg("quat") = py::none(),
           "Hand IMU samples: t [N], acc [N, 3] (m/s^2, body frame, as hand_gravity says), gyro [N, 3] (rad/s),\n"
@@ -379,8 +379,8 @@ void bind_decoder(py::module_& m) {
           "push_forearm_imu",
           [](PyDecoder& self, py::handle t, py::handle quat) {
             io::Recording r = empty_block(self);
-            r.imu_forearm = forearm_stream(t, quat, "Decoder.push_forearm_imu");
-            return py::object(push_block(self, r)["imu_forearm"]);
+            r.forearm_imu = forearm_stream(t, quat, "Decoder.push_forearm_imu");
+            return py::object(push_block(self, r)["forearm_imu"]);
           },
           py::arg("t"), py::arg("quat"),
           "Forearm IMU orientations: t [N], quat [N, 4] (imuworld_q_forearm, w x y z), float64. Returns each admission.")

@@ -48,15 +48,15 @@ void bind_recording(py::module_& m) {
         // Only which streams are present matters here: no samples are copied.
         io::Recording present;
         if (!recording.attr("emg").is_none()) present.emg.emplace();
-        if (!recording.attr("imu_hand").is_none()) present.imu_hand.emplace();
-        if (!recording.attr("imu_forearm").is_none()) present.imu_forearm.emplace();
+        if (!recording.attr("hand_imu").is_none()) present.hand_imu.emplace();
+        if (!recording.attr("forearm_imu").is_none()) present.forearm_imu.emplace();
         if (!recording.attr("force").is_none()) present.force.emplace();
         if (!recording.attr("mocap").is_none()) present.mocap.emplace();
         if (!recording.attr("labels").is_none()) present.labels.emplace();
         if (!recording.attr("truth").is_none()) present.truth.emplace();
         return io::streams_in(present);
       },
-      py::arg("recording"), "The names of the streams present, in file order: emg, imu_hand, imu_forearm, force, mocap, labels, truth.");
+      py::arg("recording"), "The names of the streams present, in file order: emg, hand_imu, forearm_imu, force, mocap, labels, truth.");
 }
 
 }  // namespace midhmi::python

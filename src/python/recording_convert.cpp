@@ -85,8 +85,8 @@ io::Recording recording_from_python(py::handle r, const std::string& name) {
     e.pitch_mm = s.attr("pitch_mm").cast<double>();
     out.emg = std::move(e);
   }
-  if (py::object s = r.attr("imu_hand"); !s.is_none()) out.imu_hand = imu_from(s, name + ".imu_hand");
-  if (py::object s = r.attr("imu_forearm"); !s.is_none()) out.imu_forearm = imu_from(s, name + ".imu_forearm");
+  if (py::object s = r.attr("hand_imu"); !s.is_none()) out.hand_imu = imu_from(s, name + ".hand_imu");
+  if (py::object s = r.attr("forearm_imu"); !s.is_none()) out.forearm_imu = imu_from(s, name + ".forearm_imu");
   if (py::object s = r.attr("force"); !s.is_none()) {
     io::ForceStream f;
     f.t = times(s, "t", name + ".force");
@@ -146,8 +146,8 @@ py::object recording_to_python(const io::Recording& r) {
     return m.attr("ImuStream")(vector_array(s.t), rows_array(s.acc), rows_array(s.gyro), rows_array(s.quat), s.rate_hz,
                                std::string(to_string(s.gravity)));
   };
-  if (r.imu_hand) kw["imu_hand"] = imu(*r.imu_hand);
-  if (r.imu_forearm) kw["imu_forearm"] = imu(*r.imu_forearm);
+  if (r.hand_imu) kw["hand_imu"] = imu(*r.hand_imu);
+  if (r.forearm_imu) kw["forearm_imu"] = imu(*r.forearm_imu);
   if (r.force) kw["force"] = m.attr("ForceStream")(vector_array(r.force->t), vector_array(r.force->value), r.force->rate_hz);
   if (r.mocap)
     kw["mocap"] = m.attr("MocapStream")(vector_array(r.mocap->t), rows_array(r.mocap->position), rows_array(r.mocap->quat),

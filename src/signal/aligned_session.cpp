@@ -17,8 +17,8 @@ std::string present(const io::Recording& r) {
     if (has) s += (s.empty() ? "" : ", ") + std::string(name);
   };
   add(r.emg.has_value(), "emg");
-  add(r.imu_hand.has_value(), "imu_hand");
-  add(r.imu_forearm.has_value(), "imu_forearm");
+  add(r.hand_imu.has_value(), "hand_imu");
+  add(r.forearm_imu.has_value(), "forearm_imu");
   add(r.force.has_value(), "force");
   add(r.mocap.has_value(), "mocap");
   add(r.labels.has_value(), "labels");
@@ -38,9 +38,9 @@ AlignedSession align_session(const io::Recording& r, const AlignOptions& o, cons
     throw InputError(source + ": stream 'emg' is at " + std::to_string(emg.rate_hz) + " Hz, the preprocessing was designed for " +
                      std::to_string(o.preprocessing.rate_hz()) + " Hz");
   if (o.need_wrist) {
-    if (!r.imu_hand || !r.imu_hand->has_quat()) missing(source, r, "no orientation stream 'imu_hand/quat' (needed for the wrist quaternion)");
-    if (!r.imu_forearm || !r.imu_forearm->has_quat())
-      missing(source, r, "no orientation stream 'imu_forearm/quat' (needed for the wrist quaternion)");
+    if (!r.hand_imu || !r.hand_imu->has_quat()) missing(source, r, "no orientation stream 'hand_imu/quat' (needed for the wrist quaternion)");
+    if (!r.forearm_imu || !r.forearm_imu->has_quat())
+      missing(source, r, "no orientation stream 'forearm_imu/quat' (needed for the wrist quaternion)");
   }
   AlignedSession s;
   s.subject = r.subject;
@@ -72,8 +72,8 @@ AlignedSession align_session(const io::Recording& r, const AlignOptions& o, cons
     s.wrist.row(Eigen::Index(k)) = a.wrist.transpose();
     s.valid[std::size_t(k)] = a.valid;
   };
-  const io::ImuStream* hand = o.need_wrist ? &*r.imu_hand : nullptr;
-  const io::ImuStream* fore = o.need_wrist ? &*r.imu_forearm : nullptr;
+  const io::ImuStream* hand = o.need_wrist ? &*r.hand_imu : nullptr;
+  const io::ImuStream* fore = o.need_wrist ? &*r.forearm_imu : nullptr;
   const auto quat = [](const io::ImuStream& m, std::size_t i) {
     const Eigen::Index k = Eigen::Index(i);
     return Quatd::from_unit_wxyz(m.quat(k, 0), m.quat(k, 1), m.quat(k, 2), m.quat(k, 3)).renormalized();
@@ -104,7 +104,7 @@ AlignedSession align_session(const io::Recording& r, const AlignOptions& o, cons
   s.gaps = find_gaps("emg", s.t, o.max_gap_s);
   if (o.need_wrist) {
     for (const auto* m : {hand, fore}) {
-      const auto g = find_gaps(m == hand ? "imu_hand" : "imu_forearm", m->t, o.max_gap_s);
+      const auto g = find_gaps(m == hand ? "hand_imu" : "forearm_imu", m->t, o.max_gap_s);
       s.gaps.insert(s.gaps.end(), g.begin(), g.end());
     }
   }

@@ -194,8 +194,8 @@ io::Recording simulate_session(const SimulationOptions& o, const Subject& subjec
                      {"armband_rotation_deg", {donning.rotation_deg}},
                      {"subject", {double(subject.id)}},
                      {"session", {double(session)}}};
-  rec.imu_hand = std::move(hand);
-  rec.imu_forearm = std::move(forearm);
+  rec.hand_imu = std::move(hand);
+  rec.forearm_imu = std::move(forearm);
   rec.truth = std::move(truth);
 
   // Force sensor: the grasp force with noise, only during grasps (and 0 N at rest).

@@ -35,9 +35,9 @@ void contract_input(const io::Rows<double>& acc, const io::Rows<double>& gyro, E
 }  // namespace
 
 std::optional<StationaritySamples> stationarity_samples(const io::Recording& r, const MlpTrainOptions& o) {
-  if (!r.imu_hand || !r.imu_hand->has_acc() || !r.imu_hand->has_gyro() || r.imu_hand->size() < 7) return std::nullopt;
-  const io::ImuStream& imu = *r.imu_hand;
-  if (imu.gravity != GravityMode::included) throw InputError(r.subject + "/" + r.session + ": the stationarity MLP reads specific force (stream 'imu_hand' has gravity removed)");
+  if (!r.hand_imu || !r.hand_imu->has_acc() || !r.hand_imu->has_gyro() || r.hand_imu->size() < 7) return std::nullopt;
+  const io::ImuStream& imu = *r.hand_imu;
+  if (imu.gravity != GravityMode::included) throw InputError(r.subject + "/" + r.session + ": the stationarity MLP reads specific force (stream 'hand_imu' has gravity removed)");
   const std::size_t n = imu.size();
   std::vector<std::uint8_t> still(n, 0);
   StationaritySamples out;

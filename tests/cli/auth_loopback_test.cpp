@@ -152,9 +152,9 @@ TEST_F(AuthLoopback, SignedLinksGiveTheCommandsDecodeComputes) {
   EXPECT_EQ(run.commands_rejected.accepted, run.commands.size());  // every command came signed
   EXPECT_EQ(run.commands_rejected.rejected(), 0u);
   EXPECT_EQ(field(run.serve_err, "emg_authenticated"), 750);
-  EXPECT_EQ(field(run.serve_err, "hand_authenticated"), 1201);  // the GET_CONFIG reply and 1200 samples
-  EXPECT_EQ(field(run.serve_err, "forearm_authenticated"), 1201);
-  for (const char* s : {"emg", "hand", "forearm"})
+  EXPECT_EQ(field(run.serve_err, "hand_imu_authenticated"), 1201);  // the GET_CONFIG reply and 1200 samples
+  EXPECT_EQ(field(run.serve_err, "forearm_imu_authenticated"), 1201);
+  for (const char* s : {"emg", "hand_imu", "forearm_imu"})
     for (const char* r : {"bad_tag", "replayed", "wrong_link", "wrong_version", "malformed", "unauthenticated", "wrong_session", "stale"})
       EXPECT_EQ(field(run.serve_err, std::string(s) + "_" + r), 0) << s << " " << r;
   EXPECT_EQ(run.serve_err.find("authentication is off"), std::string::npos) << run.serve_err;
@@ -227,7 +227,7 @@ TEST_F(AuthLoopback, ForgedReplayedSplicedAndStrippedFramesChangeNoCommand) {
   const Served run = serve_files(attacked, dir, {"--key", key_path_.string()}, key_);
   ASSERT_EQ(run.exit, 0) << run.err;
   EXPECT_EQ(without_latency(run.commands), without_latency(reference.commands));
-  for (const auto& [s, a, n] : {std::tuple{"emg", ae, 750}, std::tuple{"hand", ah, 1201}, std::tuple{"forearm", af, 1201}}) {
+  for (const auto& [s, a, n] : {std::tuple{"emg", ae, 750}, std::tuple{"hand_imu", ah, 1201}, std::tuple{"forearm_imu", af, 1201}}) {
     const std::string p(s);
     EXPECT_EQ(field(run.err, p + "_authenticated"), n) << p;
     EXPECT_EQ(field(run.err, p + "_bad_tag"), a.forged + a.stripped) << p;  // a stripped tag: the next bytes fail as its tag
@@ -248,17 +248,17 @@ TEST_F(AuthLoopback, SendersWithoutTheKeyGetNothingDecoded) {
     ASSERT_EQ(run.exit, 0) << run.err;
     EXPECT_EQ(run.commands.size(), 0u) << name;
     EXPECT_EQ(field(run.err, "emg_samples"), 0) << name;
-    EXPECT_EQ(field(run.err, "hand_samples"), 0) << name;
+    EXPECT_EQ(field(run.err, "hand_imu_samples"), 0) << name;
     EXPECT_EQ(field(run.err, std::string("emg_") + reason), 750) << name;
-    EXPECT_EQ(field(run.err, std::string("hand_") + reason), 1201) << name;
-    EXPECT_EQ(field(run.err, std::string("forearm_") + reason), 1201) << name;
+    EXPECT_EQ(field(run.err, std::string("hand_imu_") + reason), 1201) << name;
+    EXPECT_EQ(field(run.err, std::string("forearm_imu_") + reason), 1201) << name;
   }
   // Without a key, serve says so once, at the start.
   const Capture plain{dir / "plain_emg.bin", dir / "plain_hand.bin", dir / "plain_forearm.bin"};
   const Served open = serve_files(plain, dir, {}, nullptr);
   ASSERT_EQ(open.exit, 0) << open.err;
   expect_decodes(open.commands, open.err);
-  const std::string notice = "midhmi serve: authentication is off for emg, hand, forearm";
+  const std::string notice = "midhmi serve: authentication is off for emg, hand_imu, forearm_imu";
   const auto first = open.err.find(notice);
   EXPECT_NE(first, std::string::npos) << open.err;
   EXPECT_EQ(open.err.find("authentication is off", first + notice.size()), std::string::npos) << open.err;
@@ -407,10 +407,10 @@ TEST_F(AuthLoopback, AFloodAtAHundredTimesTheDeviceRateChangesNoCommand) {
   RecordProperty("serve_peak_rss_kib", std::to_string(peak_rss_kib));
   EXPECT_EQ(ie.forged(), 75000);
   EXPECT_EQ(field(err, "emg_bad_tag"), 75000);
-  EXPECT_EQ(field(err, "hand_bad_tag"), ih.forged());
-  EXPECT_EQ(field(err, "forearm_bad_tag"), iff.forged());
+  EXPECT_EQ(field(err, "hand_imu_bad_tag"), ih.forged());
+  EXPECT_EQ(field(err, "forearm_imu_bad_tag"), iff.forged());
   EXPECT_EQ(ih.forged(), 120100);
-  for (const char* s : {"emg", "hand", "forearm"}) EXPECT_EQ(field(err, std::string(s) + "_lost"), 0) << s;
+  for (const char* s : {"emg", "hand_imu", "forearm_imu"}) EXPECT_EQ(field(err, std::string(s) + "_lost"), 0) << s;
   expect_decodes(collector.lines(key_), err);
 }
 

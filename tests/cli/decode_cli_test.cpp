@@ -34,7 +34,7 @@ io::Recording recording() {
     for (int c = 0; c < 8; ++c) e.data(k, c) = float(n(rng));
   }
   r.emg = e;
-  for (auto* s : {&r.imu_hand, &r.imu_forearm}) {
+  for (auto* s : {&r.hand_imu, &r.forearm_imu}) {
     io::ImuStream imu;
     imu.rate_hz = 400;
     imu.acc.resize(800, 3);

@@ -78,7 +78,7 @@ TEST_F(Faults, ADeviceThatDisconnectsMidGraspHoldsWithinTheWatchdogAndResumesWit
   ASSERT_EQ(exit, 0) << err;
   EXPECT_EQ(hand.counts().disconnects, 1);
   EXPECT_EQ(hand.counts().connections, 2);
-  EXPECT_EQ(summary_field(err, "hand_reconnects"), 1);
+  EXPECT_EQ(summary_field(err, "hand_imu_reconnects"), 1);
   const std::vector<json> commands = collector.lines();
   ASSERT_GT(commands.size(), 600u) << err;
 

@@ -49,11 +49,11 @@ TEST(Loopback, ServeSendsTheCommandsDecodeComputes) {
   EXPECT_GT(valid, expected.rows() * 9 / 10);
   EXPECT_GE(gestures.size(), 2u);  // the comparison covers more than one decision
   EXPECT_EQ(summary_field(run.serve_err, "emg_lost"), 0);
-  EXPECT_EQ(summary_field(run.serve_err, "hand_lost"), 0);
-  EXPECT_EQ(summary_field(run.serve_err, "forearm_lost"), 0);
+  EXPECT_EQ(summary_field(run.serve_err, "hand_imu_lost"), 0);
+  EXPECT_EQ(summary_field(run.serve_err, "forearm_imu_lost"), 0);
   EXPECT_EQ(summary_field(run.serve_err, "emg_concealed"), 0);
   EXPECT_EQ(summary_field(run.serve_err, "emg_samples"), 6000);
-  EXPECT_EQ(summary_field(run.serve_err, "hand_samples"), 1200);
+  EXPECT_EQ(summary_field(run.serve_err, "hand_imu_samples"), 1200);
   EXPECT_EQ(summary_field(run.replay.err, "emg_frames"), 750);
   EXPECT_EQ(summary_field(run.replay.err, "emg_dropped"), 0);
 }
@@ -89,15 +89,15 @@ TEST(Loopback, LostFramesAreReportedAndChangeOnlyTheWindowsTheyTouch) {
   ASSERT_EQ(run.serve_exit, 0) << run.serve_err;
   const auto drops = read_drop_log(dir / "drops.csv");
   std::map<std::string, long> lost;
-  std::map<std::string, long> last_index = {{"emg", 749}, {"hand", 1199}, {"forearm", 1199}};
+  std::map<std::string, long> last_index = {{"emg", 749}, {"hand_imu", 1199}, {"forearm_imu", 1199}};
   for (const auto& d : drops) {
     ASSERT_LT(d.index, last_index[d.stream]) << "this seed drops a stream's last frame, which no receiver can notice";
     ++lost[d.stream];
   }
   ASSERT_GT(lost["emg"], 5);
-  ASSERT_GT(lost["hand"], 5);
-  ASSERT_GT(lost["forearm"], 5);
-  for (const char* s : {"emg", "hand", "forearm"}) {
+  ASSERT_GT(lost["hand_imu"], 5);
+  ASSERT_GT(lost["forearm_imu"], 5);
+  for (const char* s : {"emg", "hand_imu", "forearm_imu"}) {
     EXPECT_EQ(summary_field(run.replay.err, std::string(s) + "_dropped"), lost[s]) << s;
     EXPECT_EQ(summary_field(run.serve_err, std::string(s) + "_lost"), lost[s]) << s;  // serve reports every loss
   }
@@ -175,7 +175,7 @@ TEST(Loopback, AStoppedHandImuMakesTheCommandsInvalidAndHold) {
     ASSERT_EQ(c["grip_force"].get<double>(), (*last_valid)["grip_force"].get<double>());
   }
   EXPECT_GT(held, 300u);  // 1.4 s of windows at 250 per second
-  EXPECT_EQ(summary_field(run.serve_err, "hand_samples"), 600);
+  EXPECT_EQ(summary_field(run.serve_err, "hand_imu_samples"), 600);
 }
 
 TEST(Loopback, BadEndpointsAreNamed) {
@@ -208,7 +208,7 @@ TEST(Loopback, MalformedBytesAreCountedNotDecoded) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(summary_field(r.err, "commands"), 0);
   EXPECT_GE(summary_field(r.err, "emg_bad"), 1);
-  EXPECT_GE(summary_field(r.err, "hand_bad"), 1);
+  EXPECT_GE(summary_field(r.err, "hand_imu_bad"), 1);
   EXPECT_EQ(summary_field(r.err, "emg_samples"), 0);
 }
 

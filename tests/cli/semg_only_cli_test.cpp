@@ -24,7 +24,7 @@ TEST(SemgOnlyCli, AnArmbandAloneGetsGesturesDecodedAndScored) {
   auto r = test::run_cli("import myo-armband-dataset " + (dir / "data").string() + " --out " + dir.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto train = dir / "Male3_training0.h5", test_file = dir / "Male3_Test0.h5";
-  ASSERT_FALSE(io::read_recording(test_file).imu_hand.has_value()) << "sEMG and labels only";
+  ASSERT_FALSE(io::read_recording(test_file).hand_imu.has_value()) << "sEMG and labels only";
   r = test::run_cli("train --train " + train.string() + " --test " + test_file.string() + " --out " + (dir / "m.safetensors").string() +
                     " --fusion emg_only --no-force --no-stationarity --window 0.26 --step 0.05 --epochs 4 --threads 2 --seed 1 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;

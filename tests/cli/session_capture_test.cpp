@@ -157,7 +157,7 @@ TEST_F(SessionCapture, ATcpSessionCapturedAndSentToANewServeDecodesNothing) {
   // Every frame serve read was of another session, counted as such (and
   // cost no HMAC); past two of the largest frames' worth, serve closed the
   // connection, as it does for any sender of nothing that verifies.
-  for (const char* s : {"emg", "hand", "forearm"}) {
+  for (const char* s : {"emg", "hand_imu", "forearm_imu"}) {
     const std::string p(s);
     EXPECT_GT(summary_field(replayed.err, p + "_wrong_session"), 90) << p;
     EXPECT_EQ(summary_field(replayed.err, p + "_authenticated"), 0) << p;
@@ -250,7 +250,7 @@ TEST_F(SessionCapture, AUdpSessionSentAgainAfterTheFreshnessBoundDecodesNothing)
   EXPECT_EQ(replayed.commands.size(), 0u);
   EXPECT_EQ(summary_field(replayed.err, "emg_authenticated"), 0);
   EXPECT_GT(summary_field(replayed.err, "emg_stale"), 700);
-  EXPECT_GT(summary_field(replayed.err, "hand_stale"), 1000);
+  EXPECT_GT(summary_field(replayed.err, "hand_imu_stale"), 1000);
 }
 
 TEST_F(SessionCapture, EveryCommandsClientGetsTheCommandsInASessionOfItsOwn) {

@@ -23,7 +23,7 @@ TEST(SimulateCli, WritesOneRecordingPerSessionByteIdenticalForASeed) {
   const io::Recording r = io::read_recording(a / "S02_session2.h5");
   EXPECT_EQ(r.subject, "S02");
   EXPECT_EQ(r.session, "session2");
-  EXPECT_EQ(io::streams_in(r), (std::vector<std::string>{"emg", "imu_hand", "imu_forearm", "force", "mocap", "labels", "truth"}));
+  EXPECT_EQ(io::streams_in(r), (std::vector<std::string>{"emg", "hand_imu", "forearm_imu", "force", "mocap", "labels", "truth"}));
   EXPECT_EQ(r.emg->channels(), 64);
   EXPECT_EQ(r.truth->constants.at("q_offset").size(), 4u);
   const auto myo = test::run_cli("simulate --subjects 1 --sessions 1 --grasp-s 2 --rest-s 0.5 --profile myo --quiet --out " +

@@ -69,7 +69,7 @@ TEST_F(RecordCli, TheLabelsFollowTheProtocolAndTheFileTrains) {
 
   const io::Recording r = io::read_recording(out);
   EXPECT_EQ(r.subject, "new-user");
-  ASSERT_TRUE(r.labels && r.emg && r.imu_hand && r.imu_forearm);
+  ASSERT_TRUE(r.labels && r.emg && r.hand_imu && r.forearm_imu);
   EXPECT_EQ(r.labels->names, (std::vector<std::string>{"Re", "CG", "SG"}));
   EXPECT_EQ(r.emg->layout, "1x8");
   ASSERT_EQ(r.labels->size(), 5u);

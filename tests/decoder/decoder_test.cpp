@@ -138,7 +138,7 @@ TEST(Decoder, RefusesEvidenceOptionsOutOfRangeNamingThem) {
 TEST(Decoder, HoldsPositionAndGripWhenAStreamStops) {
   io::Recording r = test::small_recording(2.0, 2);
   // The forearm IMU stops after 1 s.
-  io::ImuStream& f = *r.imu_forearm;
+  io::ImuStream& f = *r.forearm_imu;
   f.t.resize(400);
   f.quat.conservativeResize(400, 4);
   Decoder d = Decoder::from_file(kModel);
@@ -180,7 +180,7 @@ TEST(Decoder, NoWindowIsLostWhenAStreamStopsBeforeTheEnd) {
   // The hand IMU ends at 1.5 s of 3 s: the windows after it still come out
   // (invalid), every one of them, none dropped from the output queue.
   io::Recording r = test::small_recording(3.0, 4);
-  io::ImuStream& h = *r.imu_hand;
+  io::ImuStream& h = *r.hand_imu;
   h.t.resize(600);
   h.acc.conservativeResize(600, 3);
   h.gyro.conservativeResize(600, 3);
@@ -222,13 +222,13 @@ TEST(Decoder, CommandMovesWithTheHandButNoFasterThanTheLimit) {
   // The hand reaches 0.6 m along world x in 1 s (peak speed 1.1 m/s) from t = 1 s, then holds.
   const sim::ReachHoldTrajectory reach({{V::Zero(), V::Zero(), 0.0, 1.0}, {V(0.6, 0, 0), V(0, 0, 0.3), 1.0, 2.0}});
   sim::ImuModel imu({}, 9);
-  for (std::size_t k = 0; k < r.imu_hand->size(); ++k) {
-    const auto reading = imu.read(reach.at(r.imu_hand->t[k]));
+  for (std::size_t k = 0; k < r.hand_imu->size(); ++k) {
+    const auto reading = imu.read(reach.at(r.hand_imu->t[k]));
     const Eigen::Index i = Eigen::Index(k);
-    r.imu_hand->acc.row(i) << reading.specific_force.x(), reading.specific_force.y(), reading.specific_force.z();
-    r.imu_hand->gyro.row(i) << reading.gyro.x(), reading.gyro.y(), reading.gyro.z();
+    r.hand_imu->acc.row(i) << reading.specific_force.x(), reading.specific_force.y(), reading.specific_force.z();
+    r.hand_imu->gyro.row(i) << reading.gyro.x(), reading.gyro.y(), reading.gyro.z();
     const Quatd& q = reading.imuworld_q_body;
-    r.imu_hand->quat.row(i) << q.w(), q.x(), q.y(), q.z();
+    r.hand_imu->quat.row(i) << q.w(), q.x(), q.y(), q.z();
   }
   DecoderOptions o;
   o.pose_detector = DetectorKind::shoe;

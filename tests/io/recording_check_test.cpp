@@ -58,8 +58,9 @@ TEST(RecordingCheck, AFileThatCrashesLibhdf5IsRefusedAndTheCallerLivesOn) {
   const std::filesystem::path file = test::fixtures_dir() / "recording_crashes_libhdf5.h5";
   const std::string m = thrown_message([&] { (void)read_untrusted_recording(file); });
   ASSERT_EQ(m.rfind(file.string() + ": ", 0), 0u) << m;  // refused by name, whichever libhdf5 reads it
-  if (m.find("crashed") != std::string::npos)
+  if (m.find("crashed") != std::string::npos) {
     EXPECT_NE(m.find(": the file is damaged: reading it crashed a separate process (signal 11"), std::string::npos) << m;
+  }
   // And the program goes on: a good file still reads.
   test::TempDir dir("check-after-crash");
   write_recording(dir / "s.h5", test::small_recording(2.0, 1));

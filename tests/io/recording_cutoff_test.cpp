@@ -72,7 +72,7 @@ struct Session {
   std::size_t emg = 0, imu = 0;
   explicit Session(const std::filesystem::path& p) : w(p, RecordingInfo{"S1", "cut", "test rig", ""}) {
     w.declare_emg(kChannels, kEmgRate, "2x2", 10.0);
-    w.declare_imu("imu_hand", kImuRate, GravityMode::included, true, false, true);
+    w.declare_imu("hand_imu", kImuRate, GravityMode::included, true, false, true);
     w.declare_labels({"Re", "CG"});
   }
   void add_emg(std::size_t n) {
@@ -82,14 +82,14 @@ struct Session {
   }
   void add_imu(std::size_t n) {
     const Block b = imu_block(imu, n);
-    w.append_imu("imu_hand", b.t, b.acc, Rows<double>(), b.quat);
+    w.append_imu("hand_imu", b.t, b.acc, Rows<double>(), b.quat);
     imu += n;
   }
 };
 
 // Every sample of what was read is the one written, in place.
 ::testing::AssertionResult exact_prefix(const Recording& r) {
-  if (!r.emg || !r.imu_hand) return ::testing::AssertionFailure() << "a stream is missing";
+  if (!r.emg || !r.hand_imu) return ::testing::AssertionFailure() << "a stream is missing";
   const EmgStream& e = *r.emg;
   if (std::size_t(e.data.rows()) != e.size()) return ::testing::AssertionFailure() << "emg rows differ";
   for (std::size_t i = 0; i < e.size(); ++i) {
@@ -99,7 +99,7 @@ struct Session {
         return ::testing::AssertionFailure() << "emg data[" << i << ", " << c << "] = " << e.data(Eigen::Index(i), c);
     }
   }
-  const ImuStream& m = *r.imu_hand;
+  const ImuStream& m = *r.hand_imu;
   if (std::size_t(m.acc.rows()) != m.size() || std::size_t(m.quat.rows()) != m.size() || m.has_gyro())
     return ::testing::AssertionFailure() << "imu parts differ";
   for (std::size_t i = 0; i < m.size(); ++i) {
@@ -158,7 +158,7 @@ TEST(RecordingCutoff, KilledWriterLeavesExactlyTheFlushedSamples) {
   std::vector<std::string> warnings;
   const Recording r = read_recording(path, &warnings);
   EXPECT_EQ(r.emg->size(), 3500u);
-  EXPECT_EQ(r.imu_hand->size(), 370u);
+  EXPECT_EQ(r.hand_imu->size(), 370u);
   EXPECT_EQ(r.labels->gesture, (std::vector<int>{1, 0}));
   EXPECT_EQ(r.labels->t_end, (std::vector<double>{6.0, 8.0}));
   EXPECT_TRUE(exact_prefix(r));
@@ -182,7 +182,7 @@ TEST(RecordingCutoff, KilledEarlyLeavesTheDeclaredStreams) {
   });
   const Recording r = read_recording(path);
   EXPECT_EQ(r.emg->size(), 10u);
-  EXPECT_EQ(r.imu_hand->size(), 0u);
+  EXPECT_EQ(r.hand_imu->size(), 0u);
   EXPECT_EQ(r.labels->names, (std::vector<std::string>{"Re", "CG"}));
   EXPECT_TRUE(exact_prefix(r));
 
@@ -194,7 +194,7 @@ TEST(RecordingCutoff, KilledEarlyLeavesTheDeclaredStreams) {
     raise(SIGKILL);
   });
   const Recording empty = read_recording(path);
-  EXPECT_EQ(streams_in(empty), (std::vector<std::string>{"emg", "imu_hand", "labels"}));
+  EXPECT_EQ(streams_in(empty), (std::vector<std::string>{"emg", "hand_imu", "labels"}));
   EXPECT_EQ(empty.emg->size(), 0u);
   EXPECT_EQ(empty.emg->data.cols(), kChannels);
 }
@@ -262,7 +262,7 @@ TEST(RecordingCutoff, KilledAtRandomMomentsLeavesAnExactPrefix) {
     Recording r;
     ASSERT_NO_THROW(r = read_recording(path, &warnings)) << "trial " << trial;
     EXPECT_GE(r.emg->size(), counts[0]) << "trial " << trial;
-    EXPECT_GE(r.imu_hand->size(), counts[1]) << "trial " << trial;
+    EXPECT_GE(r.hand_imu->size(), counts[1]) << "trial " << trial;
     EXPECT_TRUE(exact_prefix(r)) << "trial " << trial;
     EXPECT_TRUE(has_warning(warnings, "was not closed by its writer")) << "trial " << trial;
   }

@@ -40,7 +40,7 @@ Recording base() {
   imu.quat.setZero(200, 4);
   imu.quat.col(0).setOnes();
   for (int i = 0; i < 200; ++i) imu.t.push_back(i / 400.0);
-  r.imu_hand = imu;
+  r.hand_imu = imu;
   ForceStream force;
   for (int i = 0; i < 10; ++i) {
     force.t.push_back(i / 10.0);
@@ -146,8 +146,40 @@ TEST_F(RecordingErrors, ValidFileReads) {
   std::vector<std::string> warnings;
   const Recording r = read_recording(path, &warnings);
   EXPECT_TRUE(warnings.empty());
-  EXPECT_EQ(r.imu_hand->size(), 200u);
+  EXPECT_EQ(r.hand_imu->size(), 200u);
   EXPECT_EQ(r.labels->gesture, (std::vector<int>{0, 1, 2}));
+}
+
+// Version 1 named the IMU groups imu_hand and imu_forearm: such a file
+// reads as the same streams, its messages naming the groups as it has them,
+// and a version-1 file with the new names has no IMU (they are not its streams).
+TEST_F(RecordingErrors, AVersion1FileReadsItsImuGroupsByTheirOldNames) {
+  const Recording now = read_recording(path);
+  const int one = 1;
+  edit([&](hid_t f) {
+    set_attr(f, "/", "version", H5T_NATIVE_INT, &one);
+    H5Lmove(f, "hand_imu", f, "imu_hand", H5P_DEFAULT, H5P_DEFAULT);
+  });
+  std::vector<std::string> warnings;
+  const Recording old = read_recording(path, &warnings);
+  EXPECT_TRUE(warnings.empty());
+  ASSERT_TRUE(old.hand_imu.has_value());
+  EXPECT_EQ(old.hand_imu->t, now.hand_imu->t);
+  EXPECT_EQ(old.hand_imu->quat, now.hand_imu->quat);
+
+  edit([](hid_t f) { H5Ldelete(f, "imu_hand/t", H5P_DEFAULT); });
+  EXPECT_EQ(error(), src + ": stream 'imu_hand': missing dataset 't'");
+
+  edit([&](hid_t f) {
+    H5Ldelete(f, "imu_hand", H5P_DEFAULT);
+    H5Lmove(f, "emg", f, "hand_imu", H5P_DEFAULT, H5P_DEFAULT);  // any group of that name
+  });
+  warnings.clear();
+  try {
+    (void)read_recording(path, &warnings);
+  } catch (const Error&) {  // no sEMG left: may be refused, after the warning
+  }
+  EXPECT_EQ(warnings, (std::vector<std::string>{src + ": ignored '/hand_imu' (not a stream of format version 1)"}));
 }
 
 TEST_F(RecordingErrors, FormatAndVersion) {
@@ -159,9 +191,11 @@ TEST_F(RecordingErrors, FormatAndVersion) {
   edit([](hid_t f) { set_string_attr(f, "/", "format", "midhmi-recording"); });
   EXPECT_EQ(error(), "no error");
 
-  const int two = 2;
-  edit([&](hid_t f) { set_attr(f, "/", "version", H5T_NATIVE_INT, &two); });
-  EXPECT_EQ(error(), src + ": version 2 is not supported (this reader knows version 1)");
+  const int three = 3, zero = 0;
+  edit([&](hid_t f) { set_attr(f, "/", "version", H5T_NATIVE_INT, &three); });
+  EXPECT_EQ(error(), src + ": version 3 is not supported (this reader knows versions 1 to 2)");
+  edit([&](hid_t f) { set_attr(f, "/", "version", H5T_NATIVE_INT, &zero); });
+  EXPECT_EQ(error(), src + ": version 0 is not supported (this reader knows versions 1 to 2)");
   const double one = 1.0;
   edit([&](hid_t f) { set_attr(f, "/", "version", H5T_NATIVE_DOUBLE, &one); });
   EXPECT_EQ(error(), src + ": root attribute 'version' has dtype float64, expected an integer");
@@ -170,8 +204,8 @@ TEST_F(RecordingErrors, FormatAndVersion) {
 }
 
 TEST_F(RecordingErrors, StreamWithoutTimestampsOrRate) {
-  EXPECT_EQ(error_after([](hid_t f) { H5Ldelete(f, "/imu_hand/t", H5P_DEFAULT); }),
-            src + ": stream 'imu_hand': missing dataset 't'");
+  EXPECT_EQ(error_after([](hid_t f) { H5Ldelete(f, "/hand_imu/t", H5P_DEFAULT); }),
+            src + ": stream 'hand_imu': missing dataset 't'");
   SetUp();
   edit([](hid_t f) { H5Adelete_by_name(f, "/emg", "rate_hz", H5P_DEFAULT); });
   EXPECT_EQ(error(), src + ": stream 'emg': missing attribute 'rate_hz'");
@@ -217,13 +251,13 @@ TEST_F(RecordingErrors, WrongShapes) {
   EXPECT_EQ(error_after([](hid_t f) { replace(f, "/emg/data", H5T_IEEE_F32LE, {20}, std::vector<double>(20, 1.0)); }),
             src + ": stream 'emg': dataset 'data' has shape [20], expected [N, C]");
   EXPECT_EQ(error_after([](hid_t f) {
-              replace(f, "/imu_hand/acc", H5T_IEEE_F64LE, {200, 4}, std::vector<double>(800, 0.0));
+              replace(f, "/hand_imu/acc", H5T_IEEE_F64LE, {200, 4}, std::vector<double>(800, 0.0));
             }),
-            src + ": stream 'imu_hand': dataset 'acc' has shape [200, 4], expected [N, 3]");
+            src + ": stream 'hand_imu': dataset 'acc' has shape [200, 4], expected [N, 3]");
   EXPECT_EQ(error_after([](hid_t f) {
-              replace(f, "/imu_hand/quat", H5T_IEEE_F64LE, {200, 3}, std::vector<double>(600, 0.0));
+              replace(f, "/hand_imu/quat", H5T_IEEE_F64LE, {200, 3}, std::vector<double>(600, 0.0));
             }),
-            src + ": stream 'imu_hand': dataset 'quat' has shape [200, 3], expected [N, 4]");
+            src + ": stream 'hand_imu': dataset 'quat' has shape [200, 3], expected [N, 4]");
   EXPECT_EQ(error_after([](hid_t f) { replace(f, "/force/t", H5T_IEEE_F64LE, {10, 1}, ramp(10, 0.1)); }),
             src + ": stream 'force': dataset 't' has shape [10, 1], expected [N]");
   EXPECT_EQ(error_after([](hid_t f) { replace(f, "/truth/series/x", H5T_IEEE_F64LE, {5}, ramp(5, 1.0)); }),
@@ -236,9 +270,9 @@ TEST_F(RecordingErrors, LengthMismatchBetweenTimestampsAndData) {
   EXPECT_EQ(error_after([](hid_t f) { replace(f, "/force/value", H5T_IEEE_F64LE, {9}, ramp(9, 1.0)); }),
             src + ": stream 'force': 'value' has 9 rows but 't' has 10");
   EXPECT_EQ(error_after([](hid_t f) {
-              replace(f, "/imu_hand/gyro", H5T_IEEE_F64LE, {201, 3}, std::vector<double>(603, 0.0));
+              replace(f, "/hand_imu/gyro", H5T_IEEE_F64LE, {201, 3}, std::vector<double>(603, 0.0));
             }),
-            src + ": stream 'imu_hand': 'gyro' has 201 rows but 't' has 200");
+            src + ": stream 'hand_imu': 'gyro' has 201 rows but 't' has 200");
   EXPECT_EQ(error_after([](hid_t f) {
               replace(f, "/truth/series/world_p_hand", H5T_IEEE_F64LE, {4, 3}, std::vector<double>(12, 0.0));
             }),
@@ -248,8 +282,8 @@ TEST_F(RecordingErrors, LengthMismatchBetweenTimestampsAndData) {
 }
 
 TEST_F(RecordingErrors, TimestampsThatDoNotIncrease) {
-  EXPECT_EQ(error_after([](hid_t f) { poke(f, "/imu_hand/t", {120}, 119 / 400.0); }),
-            src + ": stream 'imu_hand': t[120] = 0.2975 does not increase (t[119] = 0.2975)");
+  EXPECT_EQ(error_after([](hid_t f) { poke(f, "/hand_imu/t", {120}, 119 / 400.0); }),
+            src + ": stream 'hand_imu': t[120] = 0.2975 does not increase (t[119] = 0.2975)");
   EXPECT_EQ(error_after([](hid_t f) { poke(f, "/truth/t", {3}, 0.05); }),
             src + ": stream 'truth': t[3] = 0.05 does not increase (t[2] = 0.2)");
   EXPECT_EQ(error_after([](hid_t f) { poke(f, "/emg/t", {7}, std::numeric_limits<double>::infinity()); }),
@@ -289,12 +323,12 @@ TEST_F(RecordingErrors, Labels) {
 }
 
 TEST_F(RecordingErrors, GravityIsNeverGuessed) {
-  edit([](hid_t f) { H5Adelete_by_name(f, "/imu_hand/acc", "gravity", H5P_DEFAULT); });
-  EXPECT_EQ(error(), src + ": stream 'imu_hand': dataset 'acc': missing attribute 'gravity' ('included' or 'removed')");
-  edit([](hid_t f) { set_string_attr(f, "/imu_hand/acc", "gravity", "sometimes"); });
+  edit([](hid_t f) { H5Adelete_by_name(f, "/hand_imu/acc", "gravity", H5P_DEFAULT); });
+  EXPECT_EQ(error(), src + ": stream 'hand_imu': dataset 'acc': missing attribute 'gravity' ('included' or 'removed')");
+  edit([](hid_t f) { set_string_attr(f, "/hand_imu/acc", "gravity", "sometimes"); });
   EXPECT_EQ(error(),
             src +
-                ": stream 'imu_hand': dataset 'acc': attribute 'gravity' is 'sometimes', expected 'included' or "
+                ": stream 'hand_imu': dataset 'acc': attribute 'gravity' is 'sometimes', expected 'included' or "
                 "'removed'");
 }
 
@@ -321,7 +355,7 @@ TEST_F(RecordingErrors, UnknownObjectsAreReportedNotFatal) {
   edit([](hid_t f) { H5Gclose(H5Gcreate2(f, "/eye_tracker", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)); });
   std::vector<std::string> warnings;
   const Recording r = read_recording(path, &warnings);
-  EXPECT_EQ(warnings, std::vector<std::string>{src + ": ignored '/eye_tracker' (not a stream of format version 1)"});
+  EXPECT_EQ(warnings, std::vector<std::string>{src + ": ignored '/eye_tracker' (not a stream of format version 2)"});
   EXPECT_EQ(r.force->size(), 10u);
 }
 

@@ -56,7 +56,7 @@ Recording sample() {
     const double a = 0.002 * i;
     hand.quat.row(i) << std::cos(a), std::sin(a), 0.0, 0.0;
   }
-  r.imu_hand = hand;
+  r.hand_imu = hand;
 
   ImuStream forearm;  // a device that gives only its orientation
   forearm.rate_hz = 100.0;
@@ -65,7 +65,7 @@ Recording sample() {
     forearm.t.push_back(10.0 + i / 100.0);
     forearm.quat.row(i) << 1.0, 0.0, 1e-3 * i, 0.0;
   }
-  r.imu_forearm = forearm;
+  r.forearm_imu = forearm;
 
   ForceStream force;
   force.rate_hz = 10.0;
@@ -130,7 +130,7 @@ void expect_same(const Recording& a, const Recording& b) {
     EXPECT_EQ(a.emg->layout, b.emg->layout);
     EXPECT_EQ(a.emg->pitch_mm, b.emg->pitch_mm);
   }
-  for (const auto& [x, y] : {std::pair{&a.imu_hand, &b.imu_hand}, std::pair{&a.imu_forearm, &b.imu_forearm}}) {
+  for (const auto& [x, y] : {std::pair{&a.hand_imu, &b.hand_imu}, std::pair{&a.forearm_imu, &b.forearm_imu}}) {
     if (!*x || !*y) continue;
     EXPECT_EQ((*x)->t, (*y)->t);
     expect_same((*x)->acc, (*y)->acc, "acc");
@@ -182,8 +182,8 @@ Rows<T> slice(const Rows<T>& m, Eigen::Index first, Eigen::Index n) {
 void stream_out(const std::filesystem::path& path, const Recording& r) {
   RecordingWriter w(path, RecordingInfo{r.subject, r.session, r.device, r.notes});
   w.declare_emg(r.emg->channels(), r.emg->rate_hz, r.emg->layout, r.emg->pitch_mm);
-  w.declare_imu("imu_hand", r.imu_hand->rate_hz, r.imu_hand->gravity, true, true, true);
-  w.declare_imu("imu_forearm", r.imu_forearm->rate_hz, r.imu_forearm->gravity, false, false, true);
+  w.declare_imu("hand_imu", r.hand_imu->rate_hz, r.hand_imu->gravity, true, true, true);
+  w.declare_imu("forearm_imu", r.forearm_imu->rate_hz, r.forearm_imu->gravity, false, false, true);
   w.declare_force(r.force->rate_hz);
   w.declare_mocap(r.mocap->rate_hz);
   w.declare_labels(r.labels->names);
@@ -199,7 +199,7 @@ void stream_out(const std::filesystem::path& path, const Recording& r) {
       more = true;
     }
     for (auto [imu, at, name] :
-         {std::tuple{&*r.imu_hand, &hand, "imu_hand"}, std::tuple{&*r.imu_forearm, &forearm, "imu_forearm"}}) {
+         {std::tuple{&*r.hand_imu, &hand, "hand_imu"}, std::tuple{&*r.forearm_imu, &forearm, "forearm_imu"}}) {
       const Eigen::Index n = std::min(b / 3 + 1, Eigen::Index(imu->size()) - *at);
       if (n <= 0) continue;
       w.append_imu(name, std::span(imu->t).subspan(std::size_t(*at), std::size_t(n)), slice(imu->acc, *at, n),
@@ -240,10 +240,10 @@ TEST(RecordingFile, WholeRoundTripIsExact) {
   const Recording back = read_recording(dir / "s.h5", &warnings);
   EXPECT_TRUE(warnings.empty()) << warnings.front();
   expect_same(r, back);
-  EXPECT_EQ(back.imu_hand->gravity, GravityMode::removed);
-  EXPECT_FALSE(back.imu_forearm->has_acc());
-  EXPECT_FALSE(back.imu_forearm->has_gyro());
-  EXPECT_EQ(back.imu_forearm->quat.rows(), 120);
+  EXPECT_EQ(back.hand_imu->gravity, GravityMode::removed);
+  EXPECT_FALSE(back.forearm_imu->has_acc());
+  EXPECT_FALSE(back.forearm_imu->has_gyro());
+  EXPECT_EQ(back.forearm_imu->quat.rows(), 120);
   EXPECT_EQ(back.emg->data(2499, 7), r.emg->data(2499, 7));
   EXPECT_EQ(back.labels->at(12.0), 3);
   EXPECT_EQ(back.truth->constants.at("q_offset"), (std::vector<double>{0.5, 0.5, -0.5, 0.5}));
@@ -283,7 +283,7 @@ TEST(RecordingFile, EmptyStreamsRoundTrip) {
   Recording r;
   r.emg = EmgStream{};
   r.emg->data.resize(0, 16);
-  r.imu_hand = ImuStream{};
+  r.hand_imu = ImuStream{};
   r.labels = LabelStream{};
   r.labels->names = {"Re"};
   for (auto write : {0, 1}) {
@@ -293,15 +293,15 @@ TEST(RecordingFile, EmptyStreamsRoundTrip) {
     } else {
       RecordingWriter w(path, {});
       w.declare_emg(16, 2000.0);
-      w.declare_imu("imu_hand", 400.0, GravityMode::included, true, true, false);
+      w.declare_imu("hand_imu", 400.0, GravityMode::included, true, true, false);
       w.write_labels(*r.labels);
       w.close();
     }
     const Recording back = read_recording(path);
-    EXPECT_EQ(streams_in(back), (std::vector<std::string>{"emg", "imu_hand", "labels"}));
+    EXPECT_EQ(streams_in(back), (std::vector<std::string>{"emg", "hand_imu", "labels"}));
     EXPECT_EQ(back.emg->size(), 0u);
     EXPECT_EQ(back.emg->data.cols(), 16);
-    EXPECT_EQ(back.imu_hand->size(), 0u);
+    EXPECT_EQ(back.hand_imu->size(), 0u);
     EXPECT_EQ(back.labels->names, std::vector<std::string>{"Re"});
   }
 }
@@ -309,13 +309,13 @@ TEST(RecordingFile, EmptyStreamsRoundTrip) {
 TEST(RecordingFile, RequireNamesTheMissingStreamAndWhatTheFileHas) {
   Recording r;
   r.emg = EmgStream{};
-  r.imu_hand = ImuStream{};
+  r.hand_imu = ImuStream{};
   r.labels = LabelStream{};
   EXPECT_EQ(&require_emg(r, "session3.h5"), &*r.emg);
-  EXPECT_EQ(&require_imu(r, "imu_hand", "session3.h5"), &*r.imu_hand);
+  EXPECT_EQ(&require_imu(r, "hand_imu", "session3.h5"), &*r.hand_imu);
   EXPECT_EQ(test::thrown_message(
-                [&] { require_imu(r, "imu_forearm", "session3.h5"); }),
-            "session3.h5: no stream 'imu_forearm' (the file has emg, imu_hand, "
+                [&] { require_imu(r, "forearm_imu", "session3.h5"); }),
+            "session3.h5: no stream 'forearm_imu' (the file has emg, hand_imu, "
             "labels)");
   EXPECT_EQ(test::thrown_message([&] { require_truth(Recording{}, "x.h5"); }),
             "x.h5: no stream 'truth' (the file has no streams)");
@@ -409,7 +409,7 @@ void expect_layout(const std::filesystem::path& path) {
   H5File f(path);
   ASSERT_GE(f.id, 0);
   EXPECT_EQ(string_attr(f.id, "/", "format"), "midhmi-recording");
-  EXPECT_EQ(number_attr(f.id, "/", "version", H5T_INTEGER, 4), 1.0);
+  EXPECT_EQ(number_attr(f.id, "/", "version", H5T_INTEGER, 4), 2.0);
   EXPECT_EQ(string_attr(f.id, "/", "subject"), "S03");
   EXPECT_EQ(string_attr(f.id, "/", "session"), "session3");
   EXPECT_EQ(string_attr(f.id, "/", "device"), "armband v2 (4x16)");
@@ -427,15 +427,15 @@ void expect_layout(const std::filesystem::path& path) {
   EXPECT_EQ(number_attr(f.id, "/emg", "pitch_mm", H5T_FLOAT, 8), 8.75);
   EXPECT_EQ(string_attr(f.id, "/emg", "layout"), "2x4");
 
-  expect("/imu_hand/t", H5T_FLOAT, 8, {900});
-  expect("/imu_hand/acc", H5T_FLOAT, 8, {900, 3});
-  expect("/imu_hand/gyro", H5T_FLOAT, 8, {900, 3});
-  expect("/imu_hand/quat", H5T_FLOAT, 8, {900, 4});
-  EXPECT_EQ(string_attr(f.id, "/imu_hand/acc", "gravity"), "removed");
-  EXPECT_EQ(number_attr(f.id, "/imu_hand", "rate_hz", H5T_FLOAT, 8), 400.0);
-  expect("/imu_forearm/quat", H5T_FLOAT, 8, {120, 4});
-  EXPECT_EQ(H5Lexists(f.id, "/imu_forearm/acc", H5P_DEFAULT), 0);
-  EXPECT_EQ(H5Lexists(f.id, "/imu_forearm/gyro", H5P_DEFAULT), 0);
+  expect("/hand_imu/t", H5T_FLOAT, 8, {900});
+  expect("/hand_imu/acc", H5T_FLOAT, 8, {900, 3});
+  expect("/hand_imu/gyro", H5T_FLOAT, 8, {900, 3});
+  expect("/hand_imu/quat", H5T_FLOAT, 8, {900, 4});
+  EXPECT_EQ(string_attr(f.id, "/hand_imu/acc", "gravity"), "removed");
+  EXPECT_EQ(number_attr(f.id, "/hand_imu", "rate_hz", H5T_FLOAT, 8), 400.0);
+  expect("/forearm_imu/quat", H5T_FLOAT, 8, {120, 4});
+  EXPECT_EQ(H5Lexists(f.id, "/forearm_imu/acc", H5P_DEFAULT), 0);
+  EXPECT_EQ(H5Lexists(f.id, "/forearm_imu/gyro", H5P_DEFAULT), 0);
 
   expect("/force/t", H5T_FLOAT, 8, {37});
   expect("/force/value", H5T_FLOAT, 8, {37});
@@ -523,7 +523,7 @@ TEST(RecordingFile, StreamedDatasetsAreChunkedByAboutOneSecond) {
   };
   EXPECT_EQ(chunk_rows("/emg/data"), 2000u);
   EXPECT_EQ(chunk_rows("/emg/t"), 2000u);
-  EXPECT_EQ(chunk_rows("/imu_hand/acc"), 400u);
+  EXPECT_EQ(chunk_rows("/hand_imu/acc"), 400u);
   EXPECT_EQ(chunk_rows("/force/value"), 10u);
 }
 
@@ -535,7 +535,7 @@ TEST(RecordingWriter, RefusesMisuseWithConfigError) {
   RecordingWriter w(dir / "w.h5", {});
   EXPECT_EQ(w.path(), dir / "w.h5");
   w.declare_emg(4, 1000.0, "2x2", 5.0);
-  w.declare_imu("imu_hand", 400.0, GravityMode::included, true, false, false);
+  w.declare_imu("hand_imu", 400.0, GravityMode::included, true, false, false);
   EXPECT_EQ(
       test::thrown_message<ConfigError>([&] { w.declare_emg(4, 1000.0); }),
       src + ": declare_emg: stream 'emg' was already declared");
@@ -544,7 +544,7 @@ TEST(RecordingWriter, RefusesMisuseWithConfigError) {
                             true, true);
             }),
             src + ": declare_imu: unknown IMU stream 'imu_head' (expected "
-                  "'imu_hand' or 'imu_forearm')");
+                  "'hand_imu' or 'forearm_imu')");
   EXPECT_EQ(test::thrown_message<ConfigError>([&] {
               w.append_force(std::vector<double>{1.0},
                              std::vector<double>{1.0});
@@ -566,11 +566,11 @@ TEST(RecordingWriter, RefusesMisuseWithConfigError) {
   acc.setZero();
   gyro.setZero();
   EXPECT_EQ(test::thrown_message<ConfigError>([&] {
-              w.append_imu("imu_hand", std::vector<double>{1.0}, acc, gyro,
+              w.append_imu("hand_imu", std::vector<double>{1.0}, acc, gyro,
                            Rows<double>());
             }),
             src +
-                ": append_imu: stream 'imu_hand' was declared without 'gyro'");
+                ": append_imu: stream 'hand_imu' was declared without 'gyro'");
 
   // Samples that a reader would reject are refused as InputError, and nothing of the block is kept.
   Rows<float> ok(2, 4);

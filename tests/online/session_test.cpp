@@ -55,12 +55,12 @@ class ScriptedInput final : public Input {
         p.admission = d.push_emg(t, x);
         break;
       }
-      case StreamRole::hand: {
+      case StreamRole::hand_imu: {
         const Quatd q;
         p.admission = d.push_hand_imu(t, Eigen::Vector3d(0, 0, 9.80665), Eigen::Vector3d::Zero(), &q);
         break;
       }
-      case StreamRole::forearm: p.admission = d.push_forearm_imu(t, Quatd()); break;
+      case StreamRole::forearm_imu: p.admission = d.push_forearm_imu(t, Quatd()); break;
     }
     return p;
   }
@@ -89,7 +89,7 @@ struct Rig {
     o.merge_wait_s = merge_wait_s;
     o.clock = [this] { return clock; };
     session = std::make_unique<Session>(decoder, o);
-    for (auto [role, slot] : {std::pair{StreamRole::emg, &emg}, {StreamRole::hand, &hand}, {StreamRole::forearm, &forearm}}) {
+    for (auto [role, slot] : {std::pair{StreamRole::emg, &emg}, {StreamRole::hand_imu, &hand}, {StreamRole::forearm_imu, &forearm}}) {
       auto in = std::make_unique<ScriptedInput>(role, log, clock);
       *slot = in.get();
       session->add_input(std::move(in));
@@ -113,8 +113,8 @@ TEST(SessionMerge, PushesInTimeOrderAndOnEqualTimesInTheOrderTheStreamsWereAdded
   rig.forearm->end();
   rig.step();
   const std::vector<std::pair<StreamRole, double>> expected = {
-      {StreamRole::emg, 0.001}, {StreamRole::emg, 0.002},     {StreamRole::hand, 0.002},   {StreamRole::forearm, 0.002},
-      {StreamRole::hand, 0.003}, {StreamRole::emg, 0.004}, {StreamRole::forearm, 0.005}};
+      {StreamRole::emg, 0.001}, {StreamRole::emg, 0.002},     {StreamRole::hand_imu, 0.002},   {StreamRole::forearm_imu, 0.002},
+      {StreamRole::hand_imu, 0.003}, {StreamRole::emg, 0.004}, {StreamRole::forearm_imu, 0.005}};
   ASSERT_EQ(rig.log.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(rig.log[i].role, expected[i].first) << "push " << i;
@@ -139,7 +139,7 @@ TEST(SessionMerge, WaitsForASilentStreamUpToTheMergeWaitThenGoesAhead) {
   rig.emg->deliver(0.006);
   rig.step();
   ASSERT_EQ(rig.log.size(), 11u);  // the hand's sample (older than nothing queued of the others but 0.006)
-  EXPECT_EQ(rig.log[10].role, StreamRole::hand);
+  EXPECT_EQ(rig.log[10].role, StreamRole::hand_imu);
   rig.emg->deliver(0.0065);
   rig.step();
   EXPECT_EQ(rig.log.size(), 11u) << "the hand is silent again and has not been given up yet";

@@ -10,14 +10,14 @@ namespace {
 
 TEST(UnauthenticatedLinksWarning, NamesTheLinksWithoutAKey) {
   EXPECT_EQ(unauthenticated_links_warning({}, false), "") << "every link authenticated: nothing to say";
-  EXPECT_EQ(unauthenticated_links_warning({"emg", "hand"}, false),
-            "authentication is off for emg, hand: frames from any host that reaches these links are decoded as the "
+  EXPECT_EQ(unauthenticated_links_warning({"emg", "hand_imu"}, false),
+            "authentication is off for emg, hand_imu: frames from any host that reaches these links are decoded as the "
             "operator's (--key FILE; docs/protocols.md, \"Authenticated links\")");
   EXPECT_EQ(unauthenticated_links_warning({}, true),
             "authentication is off for the commands: a client cannot tell them from forged ones (--key FILE; "
             "docs/protocols.md, \"Authenticated links\")");
-  const std::string both = unauthenticated_links_warning({"forearm"}, true);
-  EXPECT_NE(both.find("for forearm: "), std::string::npos) << both;
+  const std::string both = unauthenticated_links_warning({"forearm_imu"}, true);
+  EXPECT_NE(both.find("for forearm_imu: "), std::string::npos) << both;
   EXPECT_NE(both.find("; for the commands too: "), std::string::npos) << both;
 }
 

@@ -230,11 +230,11 @@ io::ImuStream as_lpbus_delivers(const io::ImuStream& s) {
 TEST(StreamReader, AnImuStreamDeliversItsMotionAndOrientation) {
   test::TempDir dir("online-reader-imu");
   const io::Recording r = test::small_recording(0.1, 7);
-  write_bytes(dir.path() / "hand.bin", frames_of(drivers::lpbus_frames(*r.imu_hand, "imu")));
+  write_bytes(dir.path() / "hand.bin", frames_of(drivers::lpbus_frames(*r.hand_imu, "imu")));
   Inbox inbox;
   ReaderConfig c = emg_config(true);
   c.lpbus_config = drivers::lpbus::Config::parse("0x00041806");
-  LiveInput in(StreamRole::hand, "file://" + (dir.path() / "hand.bin").string(), c, inbox);
+  LiveInput in(StreamRole::hand_imu, "file://" + (dir.path() / "hand.bin").string(), c, inbox);
   in.start();
   std::vector<ImuReading> got;
   for (int k = 0; k < 2000; ++k) {
@@ -249,7 +249,7 @@ TEST(StreamReader, AnImuStreamDeliversItsMotionAndOrientation) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   in.stop();
-  const io::ImuStream s = as_lpbus_delivers(*r.imu_hand);
+  const io::ImuStream s = as_lpbus_delivers(*r.hand_imu);
   ASSERT_EQ(got.size(), s.size());
   for (std::size_t i = 0; i < got.size(); ++i) {
     const auto k = Eigen::Index(i);
@@ -299,8 +299,8 @@ std::vector<std::uint8_t> shift_lpbus(const std::vector<std::uint8_t>& bytes, st
 // them (float32 in its own units on 2.5 ms ticks).
 std::vector<DecoderOutput> playback(const io::Recording& r) {
   io::Recording ticked = r;
-  ticked.imu_hand = as_lpbus_delivers(*r.imu_hand);
-  ticked.imu_forearm = as_lpbus_delivers(*r.imu_forearm);
+  ticked.hand_imu = as_lpbus_delivers(*r.hand_imu);
+  ticked.forearm_imu = as_lpbus_delivers(*r.forearm_imu);
   Decoder offline = Decoder::from_file(kModel);
   std::vector<DecoderOutput> expected;
   play_recording(offline, ticked, [&](const DecoderOutput& o) { expected.push_back(o); });
@@ -329,8 +329,8 @@ LiveRun decode_live(const test::TempDir& dir) {
   ReaderConfig c = s.reader_config();
   c.lpbus_config = drivers::lpbus::Config::parse("0x00041806");
   s.add_stream(StreamRole::emg, "file://" + (dir.path() / "emg.bin").string(), c);
-  s.add_stream(StreamRole::hand, "file://" + (dir.path() / "hand.bin").string(), c);
-  s.add_stream(StreamRole::forearm, "file://" + (dir.path() / "forearm.bin").string(), c);
+  s.add_stream(StreamRole::hand_imu, "file://" + (dir.path() / "hand.bin").string(), c);
+  s.add_stream(StreamRole::forearm_imu, "file://" + (dir.path() / "forearm.bin").string(), c);
   s.start();
   EXPECT_EQ(s.run(RunLimits{.duration_s = 20}), RunEnd::streams_ended);
   s.finish();
@@ -346,9 +346,9 @@ TEST(Session, ADeviceClockThatJumpsIsFoldedOutCountedAndDecodesAsWithoutTheJump)
   // (frames of 8 samples, 4 ms); the hand IMU's the same (2.5 ms ticks).
   const auto emg = frames_of(drivers::emg_frames(*r.emg, 8, "emg"));
   write_bytes(dir.path() / "emg.bin", shift_armband(shift_armband(emg, 150, 5'000'000'000), 250, -3'000'000'000));
-  const auto hand = frames_of(drivers::lpbus_frames(*r.imu_hand, "hand"));
+  const auto hand = frames_of(drivers::lpbus_frames(*r.hand_imu, "hand"));
   write_bytes(dir.path() / "hand.bin", shift_lpbus(shift_lpbus(hand, 240, 2000), 400, -1200));
-  write_bytes(dir.path() / "forearm.bin", frames_of(drivers::lpbus_frames(*r.imu_forearm, "forearm")));
+  write_bytes(dir.path() / "forearm.bin", frames_of(drivers::lpbus_frames(*r.forearm_imu, "forearm")));
   const std::vector<DecoderOutput> expected = playback(r);
   const LiveRun run = decode_live(dir);
   const std::vector<DecoderOutput>& got = run.outputs;
@@ -368,7 +368,7 @@ TEST(Session, ADeviceClockThatJumpsIsFoldedOutCountedAndDecodesAsWithoutTheJump)
   EXPECT_EQ(st.streams[1].counters.samples, 600);
   const auto& messages = run.messages;
   EXPECT_TRUE(std::any_of(messages.begin(), messages.end(), [](const std::string& m) {
-    return m.find("hand (") == 0 && m.find("the device's clock jumped by -3 s") != std::string::npos;
+    return m.find("hand_imu (") == 0 && m.find("the device's clock jumped by -3 s") != std::string::npos;
   })) << testing::PrintToString(messages);
 }
 
@@ -376,8 +376,8 @@ TEST(Session, LiveStreamsOverFilesDecodeExactlyAsThePlayback) {
   test::TempDir dir("online-session");
   const io::Recording r = test::small_recording(1.5, 5);
   write_bytes(dir.path() / "emg.bin", frames_of(drivers::emg_frames(*r.emg, 8, "emg")));
-  write_bytes(dir.path() / "hand.bin", frames_of(drivers::lpbus_frames(*r.imu_hand, "hand")));
-  write_bytes(dir.path() / "forearm.bin", frames_of(drivers::lpbus_frames(*r.imu_forearm, "forearm")));
+  write_bytes(dir.path() / "hand.bin", frames_of(drivers::lpbus_frames(*r.hand_imu, "hand")));
+  write_bytes(dir.path() / "forearm.bin", frames_of(drivers::lpbus_frames(*r.forearm_imu, "forearm")));
 
   // LP-BUS carries float32 values in its own units on 2.5 ms ticks: the
   // offline reference gets the IMU samples as the driver reads them back.

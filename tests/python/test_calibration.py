@@ -25,7 +25,7 @@ def angle_deg(a, b):
 @pytest.fixture(scope="module")
 def orientations(armband_session):
     r = midhmi.read_recording(armband_session)
-    return r.imu_hand.t, r.imu_hand.quat, r.mocap.t, r.mocap.quat, r.truth.constants["q_offset"]
+    return r.hand_imu.t, r.hand_imu.quat, r.mocap.t, r.mocap.quat, r.truth.constants["q_offset"]
 
 
 @pytest.mark.parametrize("options, flags", [({}, []),

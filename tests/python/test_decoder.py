@@ -59,7 +59,7 @@ def test_decode_equals_the_command_line(which, estimator, myo_sessions, armband_
 
 def blocks(r, seconds):
     """The recording's streams cut at the same times into blocks."""
-    e, h, f = r.emg, r.imu_hand, r.imu_forearm
+    e, h, f = r.emg, r.hand_imu, r.forearm_imu
     edges = np.arange(0.0, e.t[-1] + seconds, seconds)
     for a, b in zip(edges[:-1], edges[1:]):
         me, mh, mf = [(s.t >= a) & (s.t < b) for s in (e, h, f)]
@@ -75,8 +75,8 @@ def test_blocks_pushed_give_exactly_the_whole_decode(myo_sessions):
     d.reset()
     parts = []
     for emg, hand, fore in blocks(r, 0.7):
-        admissions = d.push(emg=emg, imu_hand=hand, imu_forearm=fore)
-        assert sorted(admissions) == ["emg", "imu_forearm", "imu_hand"]
+        admissions = d.push(emg=emg, hand_imu=hand, forearm_imu=fore)
+        assert sorted(admissions) == ["emg", "forearm_imu", "hand_imu"]
         assert len(admissions["emg"]) == len(emg.t) and not admissions["emg"].any()  # 0: accepted
         parts.append(d.poll_all())
     d.flush()
@@ -90,8 +90,8 @@ def test_poll_gives_the_outputs_one_by_one(myo_sessions):
     d = midhmi.Decoder(default_model(8))
     whole = d.decode(r)
     d.reset()
-    e, h, f = r.emg, r.imu_hand, r.imu_forearm
-    d.push(emg=e, imu_hand=h, imu_forearm=f)
+    e, h, f = r.emg, r.hand_imu, r.forearm_imu
+    d.push(emg=e, hand_imu=h, forearm_imu=f)
     d.flush()
     outs = []
     while (o := d.poll()) is not None:
@@ -117,14 +117,14 @@ def test_pushes_report_admissions(myo_sessions):
     assert [midhmi.ADMISSIONS[k] for k in a[3:6]] == ["accepted", "out_of_range", "accepted"]
     # Samples not after the stream's previous one.
     assert [midhmi.ADMISSIONS[k] for k in d.push_emg(e.t[10:12], e.data[10:12])] == ["out_of_order"] * 2
-    h = r.imu_hand
+    h = r.hand_imu
     q = h.quat[:3].copy()
     q[1] *= 1.5  # not a unit quaternion
     assert [midhmi.ADMISSIONS[k] for k in d.push_hand_imu(h.t[:3], h.acc[:3], h.gyro[:3], q)] == [
         "accepted", "not_unit_quaternion", "accepted"]
-    assert [midhmi.ADMISSIONS[k] for k in d.push_forearm_imu(h.t[:3], r.imu_forearm.quat[:3])] == ["accepted"] * 3
+    assert [midhmi.ADMISSIONS[k] for k in d.push_forearm_imu(h.t[:3], r.forearm_imu.quat[:3])] == ["accepted"] * 3
     s = d.stats
-    assert (s["rejected_emg"], s["rejected_hand"], s["emg_samples"], s["hand_samples"]) == (3, 1, 19, 2)
+    assert (s["rejected_emg"], s["rejected_hand"], s["emg_samples"], s["hand_imu_samples"]) == (3, 1, 19, 2)
 
 
 @pytest.mark.parametrize("call, message", [

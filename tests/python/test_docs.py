@@ -24,5 +24,5 @@ def test_the_examples_of_docs_python_md_run(armband_session, tmp_path):
     env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=os.path.dirname(os.path.dirname(os.path.abspath(midhmi.__file__))))
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=str(tmp_path), env=env, timeout=300)
     assert done.returncode == 0, done.stderr
-    assert "Recording(P7/s1: emg, imu_hand, labels)" in done.stdout
+    assert "Recording(P7/s1: emg, hand_imu, labels)" in done.stdout
     assert "['MAV_ch0', 'MAV_ch1', 'MAV_ch2'] 1.0" in done.stdout

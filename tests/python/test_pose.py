@@ -17,7 +17,7 @@ COLUMNS = ("t", "px", "py", "pz", "qw", "qx", "qy", "qz", "alpha", "s")
 @pytest.fixture(scope="module")
 def hand(armband_session):
     r = midhmi.read_recording(armband_session)
-    h = r.imu_hand
+    h = r.hand_imu
     stationary = (r.truth.series["hand_stationary"][:, 0] > 0.5).astype(np.int8)
     assert len(r.truth.t) == len(h.t)
     return h, stationary

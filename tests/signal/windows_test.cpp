@@ -104,7 +104,7 @@ io::Recording recording() {
   e.data = io::Rows<float>::Zero(4000, 3);
   for (int k = 0; k < 4000; ++k) e.data.row(k) << float(k % 7), -float(k % 5), 2.0f;
   r.emg = e;
-  for (auto* s : {&r.imu_hand, &r.imu_forearm}) {
+  for (auto* s : {&r.hand_imu, &r.forearm_imu}) {
     io::ImuStream imu;
     imu.rate_hz = 400;
     for (int k = 0; k < 800; ++k) imu.t.push_back(k / 400.0);
@@ -117,8 +117,8 @@ io::Recording recording() {
     const double t = k / 400.0;
     const Quatd f = so3::exp(Eigen::Vector3d(w_fore * t));
     const Quatd h = f * so3::exp(Eigen::Vector3d(w_wrist * t)) * mount;
-    r.imu_forearm->quat.row(k) << f.w(), f.x(), f.y(), f.z();
-    r.imu_hand->quat.row(k) << h.w(), h.x(), h.y(), h.z();
+    r.forearm_imu->quat.row(k) << f.w(), f.x(), f.y(), f.z();
+    r.hand_imu->quat.row(k) << h.w(), h.x(), h.y(), h.z();
   }
   io::ForceStream force;
   for (int k = 0; k <= 20; ++k) {
@@ -159,7 +159,7 @@ TEST(AlignSession, ResamplesEveryStreamOntoTheEmgClock) {
 TEST(AlignSession, GapsInvalidateAndMissingStreamsAreNamed) {
   auto r = recording();
   // Drop 40 ms of forearm IMU samples (16 samples) around 1 s.
-  io::ImuStream& f = *r.imu_forearm;
+  io::ImuStream& f = *r.forearm_imu;
   f.t.erase(f.t.begin() + 392, f.t.begin() + 408);
   io::Rows<double> q(f.quat.rows() - 16, 4);
   q << f.quat.topRows(392), f.quat.bottomRows(f.quat.rows() - 408);
@@ -168,16 +168,16 @@ TEST(AlignSession, GapsInvalidateAndMissingStreamsAreNamed) {
   o.max_gap_s = 0.02;
   const auto s = align_session(r, o, "rec.h5");
   ASSERT_EQ(s.gaps.size(), 1u);
-  EXPECT_EQ(s.gaps[0].stream, "imu_forearm");
+  EXPECT_EQ(s.gaps[0].stream, "forearm_imu");
   EXPECT_FALSE(s.valid[2000]);
   EXPECT_TRUE(s.valid[1900]);
-  r.imu_forearm.reset();
+  r.forearm_imu.reset();
   try {
     align_session(r, {}, "rec.h5");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "rec.h5: no orientation stream 'imu_forearm/quat' (needed for the wrist quaternion) "
-                           "(the recording has emg, imu_hand, force, labels)");
+    EXPECT_STREQ(e.what(), "rec.h5: no orientation stream 'forearm_imu/quat' (needed for the wrist quaternion) "
+                           "(the recording has emg, hand_imu, force, labels)");
   }
   o.need_wrist = false;
   EXPECT_EQ(align_session(r, o).wrist(100, 0), 1.0f);  // identity without IMUs

@@ -30,7 +30,7 @@ TEST(Simulator, SameSeedSameSessionDifferentSeedDifferent) {
   const auto o = short_sessions();
   const auto again = simulate_session(o, study_subject(7, 1), 1);
   EXPECT_EQ(again.emg->data, session_s1().emg->data);
-  EXPECT_EQ(again.imu_hand->acc, session_s1().imu_hand->acc);
+  EXPECT_EQ(again.hand_imu->acc, session_s1().hand_imu->acc);
   EXPECT_EQ(again.force->value, session_s1().force->value);
   EXPECT_EQ(again.labels->gesture, session_s1().labels->gesture);
   const auto other = simulate_session(o, study_subject(7, 1), 2);
@@ -47,7 +47,7 @@ TEST(Simulator, StreamsHaveTheProfilesShapesAndRates) {
   EXPECT_EQ(r.emg->layout, "4x16");
   EXPECT_EQ(r.emg->pitch_mm, 12.0);
   EXPECT_EQ(r.emg->size(), std::size_t(duration * 2000));
-  EXPECT_EQ(r.imu_hand->size(), std::size_t(duration * 400));
+  EXPECT_EQ(r.hand_imu->size(), std::size_t(duration * 400));
   EXPECT_EQ(r.mocap->size(), std::size_t(duration * 100));
   EXPECT_EQ(r.force->size(), std::size_t(duration * 10));
   EXPECT_DOUBLE_EQ(r.emg->t[1] - r.emg->t[0], 1 / 2000.0);
@@ -78,12 +78,12 @@ TEST(Simulator, SensorsAgreeWithTheGroundTruth) {
   const auto& wrist = truth.series.at("wrist_quat");
   double worst_gravity = 0, worst_attitude = 0, worst_wrist = 0;
   WristOrientation<double> relative(WristForm::relative);
-  for (std::size_t k = 0; k < r.imu_hand->size(); k += 7) {
+  for (std::size_t k = 0; k < r.hand_imu->size(); k += 7) {
     const Eigen::Index i = Eigen::Index(k);
     // At rest the accelerometer reads gravity (noise 0.02, bias ~0.03 per axis).
-    if (still(i, 0) > 0) worst_gravity = std::max(worst_gravity, std::abs(r.imu_hand->acc.row(i).norm() - 9.80665));
+    if (still(i, 0) > 0) worst_gravity = std::max(worst_gravity, std::abs(r.hand_imu->acc.row(i).norm() - 9.80665));
     // q_offset maps the IMU's orientation onto the motion capture's (same clock every 4th sample).
-    const auto& q = r.imu_hand->quat;
+    const auto& q = r.hand_imu->quat;
     const Quatd imu = Quatd::from_wxyz(q(i, 0), q(i, 1), q(i, 2), q(i, 3));
     if (k % 4 == 0 && k / 4 < r.mocap->size()) {
       const auto& m = r.mocap->quat;
@@ -92,7 +92,7 @@ TEST(Simulator, SensorsAgreeWithTheGroundTruth) {
       worst_attitude = std::max(worst_attitude, angular_distance(apply_offset(q_offset, imu), mocap));
     }
     // The relative wrist form of the two IMUs recovers the true wrist rotation.
-    const auto& fq = r.imu_forearm->quat;
+    const auto& fq = r.forearm_imu->quat;
     const Quatd fore = Quatd::from_wxyz(fq(i, 0), fq(i, 1), fq(i, 2), fq(i, 3));
     const Quatd got = relative(fore, imu);
     worst_wrist = std::max(worst_wrist, angular_distance(got, Quatd::from_wxyz(wrist(i, 0), wrist(i, 1), wrist(i, 2), wrist(i, 3))));
@@ -102,7 +102,7 @@ TEST(Simulator, SensorsAgreeWithTheGroundTruth) {
   EXPECT_LT(worst_wrist * 180 / M_PI, 2.0);
   // Stationary truth: no motion capture motion over it.
   const auto& hp = truth.series.at("world_p_hand_imu");
-  for (std::size_t k = 1; k < r.imu_hand->size(); ++k) {
+  for (std::size_t k = 1; k < r.hand_imu->size(); ++k) {
     if (still(Eigen::Index(k), 0) > 0 && still(Eigen::Index(k - 1), 0) > 0) {
       ASSERT_LT((hp.row(Eigen::Index(k)) - hp.row(Eigen::Index(k - 1))).norm(), 0.005 / 400 * 1.01);
     }
@@ -155,7 +155,7 @@ TEST(Simulator, MyoProfileGivesEightRawChannelsAt200Hz) {
   const auto r = simulate_session(short_sessions(myo_profile()), study_subject(7, 2), 1);
   EXPECT_EQ(r.emg->channels(), 8);
   EXPECT_EQ(r.emg->rate_hz, 200.0);
-  EXPECT_EQ(r.imu_hand->rate_hz, 50.0);
+  EXPECT_EQ(r.hand_imu->rate_hz, 50.0);
   EXPECT_LE(r.emg->data.maxCoeff(), 127.0f);
   EXPECT_GE(r.emg->data.minCoeff(), -128.0f);
   EXPECT_EQ(r.emg->data, r.emg->data.array().round().matrix());  // integer units

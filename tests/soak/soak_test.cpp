@@ -112,8 +112,8 @@ TEST(Soak, ServeStreamsForMinutesWithoutGrowing) {
   TempDir dir("soak");
   const io::Recording r = loopback_session(3.0);
   const double period_s = 3.0;  // one pass: 6000 sEMG samples, 1200 of each IMU
-  const Link emg = link_of(drivers::emg_frames(*r.emg, 8, "emg"), true), hand = link_of(drivers::lpbus_frames(*r.imu_hand, "hand"), false),
-             forearm = link_of(drivers::lpbus_frames(*r.imu_forearm, "forearm"), false);
+  const Link emg = link_of(drivers::emg_frames(*r.emg, 8, "emg"), true), hand = link_of(drivers::lpbus_frames(*r.hand_imu, "hand"), false),
+             forearm = link_of(drivers::lpbus_frames(*r.forearm_imu, "forearm"), false);
   const std::vector<int> p = free_ports(3);
   std::vector<std::string> args{"serve", "--model", small_model(), "--emg", "tcp-listen://127.0.0.1:" + std::to_string(p[0]),
                                 "--hand-imu", "tcp-listen://127.0.0.1:" + std::to_string(p[1]), "--forearm-imu",

@@ -34,7 +34,7 @@ io::Recording loopback_session(double end_s, double hand_end_s) {
   };
   const Eigen::Index ne = cut(r.emg->t, end_s);
   r.emg->data.conservativeResize(ne, r.emg->data.cols());
-  for (auto [s, end] : {std::pair{&r.imu_hand, std::min(end_s, hand_end_s)}, std::pair{&r.imu_forearm, end_s}}) {
+  for (auto [s, end] : {std::pair{&r.hand_imu, std::min(end_s, hand_end_s)}, std::pair{&r.forearm_imu, end_s}}) {
     const Eigen::Index n = cut((*s)->t, end);
     (*s)->acc.conservativeResize(n, 3);
     (*s)->gyro.conservativeResize(n, 3);

@@ -29,7 +29,7 @@ inline io::Recording small_recording(double seconds, unsigned seed) {
   }
   r.emg = e;
   const int ni = int(seconds * 400);
-  for (auto* s : {&r.imu_hand, &r.imu_forearm}) {
+  for (auto* s : {&r.hand_imu, &r.forearm_imu}) {
     io::ImuStream imu;
     imu.rate_hz = 400;
     imu.acc.resize(ni, 3);
@@ -43,11 +43,11 @@ inline io::Recording small_recording(double seconds, unsigned seed) {
     *s = imu;
   }
   for (int k = 0; k < ni; ++k) {
-    const double t = r.imu_hand->t[std::size_t(k)];
+    const double t = r.hand_imu->t[std::size_t(k)];
     const Quatd f = so3::exp(V(0.1 * std::sin(t), 0.2 * t, 0));
     const Quatd h = f * so3::exp(V(0.8 * std::sin(2 * t), 0.3 * std::cos(3 * t), 0.1));
-    r.imu_forearm->quat.row(k) << f.w(), f.x(), f.y(), f.z();
-    r.imu_hand->quat.row(k) << h.w(), h.x(), h.y(), h.z();
+    r.forearm_imu->quat.row(k) << f.w(), f.x(), f.y(), f.z();
+    r.hand_imu->quat.row(k) << h.w(), h.x(), h.y(), h.z();
   }
   return r;
 }
@@ -60,19 +60,19 @@ struct Pusher {
   // Pushes the next sample in time order; false when all are in.
   bool next(Decoder& d) {
     const double te = e < r.emg->size() ? r.emg->t[e] : 1e300;
-    const double th = h < r.imu_hand->size() ? r.imu_hand->t[h] : 1e300;
-    const double tf = f < r.imu_forearm->size() ? r.imu_forearm->t[f] : 1e300;
+    const double th = h < r.hand_imu->size() ? r.hand_imu->t[h] : 1e300;
+    const double tf = f < r.forearm_imu->size() ? r.forearm_imu->t[f] : 1e300;
     if (te == 1e300 && th == 1e300 && tf == 1e300) return false;
     if (te <= th && te <= tf) {
       d.push_emg(te, std::span<const float>(r.emg->data.row(Eigen::Index(e)).data(), 8));
       ++e;
     } else if (th <= tf) {
-      const auto& q = r.imu_hand->quat;
+      const auto& q = r.hand_imu->quat;
       const Quatd quat = Quatd::from_unit_wxyz(q(h, 0), q(h, 1), q(h, 2), q(h, 3));
-      d.push_hand_imu(th, r.imu_hand->acc.row(Eigen::Index(h)).transpose(), r.imu_hand->gyro.row(Eigen::Index(h)).transpose(), &quat);
+      d.push_hand_imu(th, r.hand_imu->acc.row(Eigen::Index(h)).transpose(), r.hand_imu->gyro.row(Eigen::Index(h)).transpose(), &quat);
       ++h;
     } else {
-      const auto& q = r.imu_forearm->quat;
+      const auto& q = r.forearm_imu->quat;
       d.push_forearm_imu(tf, Quatd::from_unit_wxyz(q(f, 0), q(f, 1), q(f, 2), q(f, 3)));
       ++f;
     }

@@ -39,11 +39,11 @@ inline constexpr std::size_t kHeaderSize = 36;  ///< bytes before the payload
 inline constexpr std::size_t kOverhead = kHeaderSize + 4;  ///< header and CRC
 
 /// What a frame's samples are; fixes the units (the top of this file).
-enum class StreamKind : std::uint8_t { emg = 1, imu_hand = 2, imu_forearm = 3, force = 4, mocap = 5, other = 255 };
+enum class StreamKind : std::uint8_t { emg = 1, hand_imu = 2, forearm_imu = 3, force = 4, mocap = 5, other = 255 };
 /// How each value is stored in the payload.
 enum class SampleFormat : std::uint8_t { int16 = 1, int24 = 2, float32 = 3 };
 
-/// "emg", "imu_hand", ...; "" for a value that is not a StreamKind.
+/// "emg", "hand_imu", ...; "" for a value that is not a StreamKind.
 std::string_view to_string(StreamKind kind) noexcept;
 /// Bytes per value: 2, 3, 4; 0 for a value that is not a SampleFormat.
 std::size_t value_size(SampleFormat format) noexcept;

@@ -102,7 +102,7 @@ struct Recording {
   std::optional<EmgStream> emg;  ///< the armband's sEMG
   /// The hand's and the forearm's IMU.
   ///@{
-  std::optional<ImuStream> imu_hand, imu_forearm;
+  std::optional<ImuStream> hand_imu, forearm_imu;
   ///@}
   std::optional<ForceStream> force;  ///< grasp force sensor
   std::optional<MocapStream> mocap;  ///< motion capture of the hand

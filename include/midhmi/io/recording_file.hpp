@@ -6,7 +6,7 @@
 //   format and version, every dtype and shape, lengths, finite values,
 //   increasing timestamps, label ranges. Every error is an InputError naming
 //   the file, the stream, the dataset and the row and column
-//   ("s.h5: stream 'imu_hand': t[120] = 0.3 does not increase (t[119] = 0.3)").
+//   ("s.h5: stream 'hand_imu': t[120] = 0.3 does not increase (t[119] = 0.3)").
 // - write_recording() stores a whole Recording (path.partial, then renamed).
 // - RecordingWriter streams a session as it is recorded, in chunks, so that a
 //   file cut off mid-write (the recorder crashes or is killed) still reads
@@ -26,7 +26,10 @@ namespace midhmi::io {
 
 /// The root attribute `format` and the `version` this code reads and writes.
 inline constexpr std::string_view kRecordingFormat = "midhmi-recording";
-inline constexpr int kRecordingVersion = 1;  ///< the recording format version this code reads and writes
+inline constexpr int kRecordingVersion = 2;  ///< the recording format version this code writes
+/// The oldest version this code reads: version 1 named the IMU groups
+/// `imu_hand` and `imu_forearm` (docs/recording-format.md, "Versions").
+inline constexpr int kOldestRecordingVersion = 1;
 
 /// The session's description: the root attributes besides format and version.
 struct RecordingInfo {
@@ -57,14 +60,14 @@ void rewrite_recording_notes(const std::filesystem::path& path, const std::strin
 void validate_recording(const Recording& recording, const std::filesystem::path& source);
 
 /// The names of the streams present, in file order:
-/// emg, imu_hand, imu_forearm, force, mocap, labels, truth.
+/// emg, hand_imu, forearm_imu, force, mocap, labels, truth.
 std::vector<std::string> streams_in(const Recording& recording);
 
 /// A stream the caller needs; InputError when absent, naming `source` and
-/// what it has: "session3.h5: no stream 'imu_forearm' (the file has emg,
-/// imu_hand, labels)".
+/// what it has: "session3.h5: no stream 'forearm_imu' (the file has emg,
+/// hand_imu, labels)".
 const EmgStream& require_emg(const Recording& recording, const std::filesystem::path& source);
-/// `name` is imu_hand or imu_forearm (ConfigError otherwise).
+/// `name` is hand_imu or forearm_imu (ConfigError otherwise).
 const ImuStream& require_imu(const Recording& recording, std::string_view name, const std::filesystem::path& source);
 /// The force stream; InputError naming `source` and the streams it has when absent.
 const ForceStream& require_force(const Recording& recording, const std::filesystem::path& source);
@@ -106,7 +109,7 @@ class RecordingWriter {
 
   /// `layout` "rows x columns" such as "4x16", or empty; `pitch_mm` 0 when unknown.
   void declare_emg(int channels, double rate_hz, std::string layout = {}, double pitch_mm = 0.0);
-  /// `name` is imu_hand or imu_forearm; acc, gyro, quat say which parts the device gives.
+  /// `name` is hand_imu or forearm_imu; acc, gyro, quat say which parts the device gives.
   void declare_imu(std::string_view name, double rate_hz, GravityMode gravity, bool acc, bool gyro, bool quat);
   /// Declares the force stream (N), nominal rate in Hz.
   void declare_force(double rate_hz);

@@ -61,7 +61,7 @@ struct GuidedResult {
   bool completed = false;          ///< every cue was done (not stopped early)
   /// Samples written, per stream.
   ///@{
-  long emg_samples = 0, hand_samples = 0, forearm_samples = 0;
+  long emg_samples = 0, hand_imu_samples = 0, forearm_imu_samples = 0;
   ///@}
   long dropped = 0;                ///< rows not written: not later than the stream's previous one, or an IMU row without a quaternion
   std::vector<CueLabel> labels;    ///< the cues' (before any refinement)

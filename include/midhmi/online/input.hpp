@@ -13,8 +13,9 @@
 namespace midhmi::online {
 
 /// Which of the Decoder's inputs a stream feeds.
-enum class StreamRole { emg, hand, forearm };
-/// "emg", "hand", "forearm".
+enum class StreamRole { emg, hand_imu, forearm_imu };
+/// "emg", "hand_imu", "forearm_imu": the streams' one name, in keys, messages and files
+/// (the flags spell it --emg, --hand-imu, --forearm-imu).
 const char* role_name(StreamRole r) noexcept;
 
 /// What pushing a sample did, with what the session records of it.

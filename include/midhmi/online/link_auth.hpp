@@ -18,7 +18,7 @@
 namespace midhmi::online {
 
 /// The link id and payload protocol of a stream: "emg" (armband stream),
-/// "hand" and "forearm" (LP-BUS), "commands" (JSON lines). ConfigError for
+/// "hand_imu" and "forearm_imu" (LP-BUS), "commands" (JSON lines). ConfigError for
 /// any other name.
 struct LinkIdentity {
   /// The link id bound into every authenticated frame.

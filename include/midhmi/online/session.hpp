@@ -5,7 +5,7 @@
 //
 //   online::Session s(decoder, {.merge_wait_s = 0.1});
 //   s.add_stream(StreamRole::emg, "tcp-listen://127.0.0.1:7000", s.reader_config());
-//   s.add_stream(StreamRole::hand, "tcp-listen://127.0.0.1:7001", s.reader_config());
+//   s.add_stream(StreamRole::hand_imu, "tcp-listen://127.0.0.1:7001", s.reader_config());
 //   s.add_sink(my_robot_sink);
 //   s.start();
 //   s.run({.duration_s = 60});
