@@ -13,7 +13,7 @@ CommandReader::CommandReader(const std::string& url, std::optional<LinkKey> key)
 // A new TCP connection with a key: its session's challenge goes to serve
 // first, and serve sends this connection nothing before it.
 void CommandReader::greet() {
-  if (!verifier_ || verifier_->options().sessions != drivers::auth::VerifierOptions::Sessions::challenged) return;
+  if (!verifier_ || !verifier_->challenged()) return;
   if (!source_->connected() || source_->reconnects() == greeted_connection_) return;
   greeted_connection_ = source_->reconnects();
   pending_.clear();
@@ -52,7 +52,7 @@ bool CommandReader::read(std::chrono::milliseconds timeout, const std::function<
 
 bool CommandReader::connected() const noexcept {
   if (!source_->connected()) return false;
-  const bool challenged = verifier_ && verifier_->options().sessions == drivers::auth::VerifierOptions::Sessions::challenged;
+  const bool challenged = verifier_ && verifier_->challenged();
   return !challenged || greeted_connection_ == source_->reconnects();
 }
 

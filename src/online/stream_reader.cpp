@@ -8,7 +8,6 @@
 #include "midhmi/drivers/lpbus.hpp"
 #include "midhmi/core/number_format.hpp"
 #include "midhmi/online/link_auth.hpp"
-#include "midhmi/transport/endpoint.hpp"
 
 namespace midhmi::online {
 
@@ -51,8 +50,8 @@ namespace {
 // A reorder window of 0 is the link's own: frames over UDP may come out of
 // order, over TCP (and serial, files) never, and holding them there would
 // only add latency.
-ReaderConfig for_link(ReaderConfig c, const std::string& url) {
-  if (c.reorder_window == 0) c.reorder_window = transport::Endpoint::parse(url).kind == transport::Endpoint::Kind::udp ? 8 : 1;
+ReaderConfig for_link(ReaderConfig c, const transport::Endpoint& e) {
+  if (c.reorder_window == 0) c.reorder_window = e.kind == transport::Endpoint::Kind::udp ? 8 : 1;
   return c;
 }
 
@@ -61,10 +60,11 @@ ReaderConfig for_link(ReaderConfig c, const std::string& url) {
 StreamReader::StreamReader(StreamRole role, const std::string& url, const ReaderConfig& config, Inbox& inbox)
     : role_(role),
       url_(url),
-      config_(for_link(config, url)),
+      endpoint_(transport::Endpoint::parse(url)),
+      config_(for_link(config, endpoint_)),
       inbox_(inbox),
-      source_(transport::open_source(transport::Endpoint::parse(url))),
-      drop_when_full_(transport::Endpoint::parse(url).kind == transport::Endpoint::Kind::udp),
+      source_(transport::open_source(endpoint_)),
+      drop_when_full_(endpoint_.kind == transport::Endpoint::Kind::udp),
       parsers_(std::make_unique<Parsers>(config_)),
       emg_ring_(role == StreamRole::emg
                     ? std::make_unique<EmgRing>(config.queue_samples, EmgSample{.channels = Eigen::VectorXf::Zero(config.emg_channels)})
@@ -72,7 +72,7 @@ StreamReader::StreamReader(StreamRole role, const std::string& url, const Reader
       imu_ring_(role == StreamRole::emg ? nullptr : std::make_unique<ImuRing>(config.queue_samples)) {
   if (config.key)
     verifier_ = std::make_unique<drivers::auth::Verifier>(
-        make_verifier(*config.key, role_name(role), carrier_of(transport::Endpoint::parse(url)), config.freshness_s));
+        make_verifier(*config.key, role_name(role), carrier_of(endpoint_), config.freshness_s));
 }
 
 StreamReader::~StreamReader() { stop(); }
@@ -348,7 +348,7 @@ void StreamReader::drop_if_nothing_verifies(std::size_t received, std::size_t us
 // A new connection of a TCP link with a key: a new session, whose challenge
 // goes to the sender first; nothing from an earlier session verifies in it.
 void StreamReader::begin_session() {
-  if (!verifier_ || verifier_->options().sessions != drivers::auth::VerifierOptions::Sessions::challenged) return;
+  if (!verifier_ || !verifier_->challenged()) return;
   const auto challenge = verifier_->begin_session();
   if (!source_->reply(challenge)) note("could not send the session challenge to the new connection");
 }

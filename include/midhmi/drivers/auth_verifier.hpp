@@ -163,6 +163,8 @@ class Verifier : public CallableFeeds<Verifier, VerifiedFrame> {
   /// Stream bytes received but not yet resolved (a partial frame).
   std::size_t buffered() const noexcept;
   const VerifierOptions& options() const noexcept;  ///< as constructed
+  /// Sessions come from the receiver's challenges (begin_session() on each new connection).
+  bool challenged() const noexcept { return options().sessions == VerifierOptions::Sessions::challenged; }
   /// The highest counter accepted, if any.
   bool started() const noexcept;
   std::uint64_t highest_counter() const noexcept;  ///< meaningful once started()

@@ -34,6 +34,7 @@
 #include "midhmi/online/link_auth.hpp"
 #include "midhmi/online/live_sample.hpp"
 #include "midhmi/transport/byte_stream.hpp"
+#include "midhmi/transport/endpoint.hpp"
 
 namespace midhmi::online {
 
@@ -164,6 +165,7 @@ class StreamReader {
 
   StreamRole role_;
   std::string url_;
+  transport::Endpoint endpoint_;  // url_, parsed once
   ReaderConfig config_;
   Inbox& inbox_;
   std::unique_ptr<transport::ByteSource> source_;
