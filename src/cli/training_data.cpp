@@ -112,6 +112,8 @@ void add_training_options(Args& args) {
       .option("augment-gain-field", "SD", "augmentation: a gain that varies smoothly around the arm, exp of a random "
               "3-harmonic field of sd SD, per window, from the recording's layout (0: off)", "0")
       .flag("no-baselines", "skip LDA and the random forest on the same windows")
+      .option("scratch", "DIR", "keep the aligned training data in an unlinked scratch file in DIR, read back a window at "
+              "a time, instead of in memory (the same model, byte for byte; for data larger than memory)")
       .option("seed", "N", "seed of initialisation and shuffling", "1")
       .option("threads", "N", "worker threads (the same seed and thread count give the same file bit for bit)",
               std::to_string(hw));
@@ -149,6 +151,10 @@ train::TrainConfig training_config(const Args& args) {
   c.norm_low_quantile = norm.first;
   c.norm_high_quantile = norm.second;
   c.per_recording_range = args.has("normalise-per-recording");
+  if (auto dir = args.get_optional("scratch")) {
+    if (!std::filesystem::is_directory(*dir)) throw UsageError("--scratch " + *dir + ": not a directory");
+    c.scratch_dir = *dir;
+  }
   if (args.has("align-to")) c.align_to = train::ParentModel::read(args.get("align-to"));
   c.adf.augment.gain_sd = args.get_double("augment-gain");
   c.adf.augment.noise_snr_db = args.has("augment-noise-snr") ? args.get_double("augment-noise-snr") : 0.0;

@@ -134,9 +134,11 @@ std::vector<ForceFold> run_force_evaluation(const std::vector<GripRecording>& re
       auto rows = [&](const std::vector<train::WindowRef>& ws, Eigen::MatrixXd& x, Eigen::VectorXd& y) {
         x.resize(Eigen::Index(ws.size()), fx.size(d.channels));
         y.resize(Eigen::Index(ws.size()));
+        io::Rows<float> session_rows;
         for (std::size_t i = 0; i < ws.size(); ++i) {
           const signal::Window& w = ws[i].session->windows[ws[i].window];
-          const auto block = ws[i].session->aligned->emg.block(Eigen::Index(w.first), 0, d.samples.length, d.channels).transpose();
+          train::session_rows(*ws[i].session, w.first, std::size_t(d.samples.length), session_rows);
+          const auto block = session_rows.leftCols(d.channels).transpose();
           x.row(Eigen::Index(i)) = fx.extract(block.cast<double>()).transpose();
           y[Eigen::Index(i)] = w.force;
         }

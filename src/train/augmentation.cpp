@@ -68,14 +68,17 @@ namespace {
 
 // The window's first sample moved by `delta` where the moved window stays
 // in the session, on valid samples of one label; the original otherwise.
-std::size_t shifted_start(const SessionData& s, const signal::Window& w, int length, int delta) {
+// `rows` are the session's rows from `rows_first` on, reaching at least
+// max_shift beyond the window on each side (or the session's ends).
+std::size_t shifted_start(const signal::Window& w, int length, int delta, const io::Rows<float>& rows, std::size_t rows_first,
+                          std::size_t session_size, const RowLayout& rl) {
   if (delta == 0) return w.first;
   const long first = long(w.first) + delta;
-  if (first < 0 || first + length > long(s.aligned->size())) return w.first;
-  const auto& g = s.aligned->gesture;
-  const auto& valid = s.aligned->valid;
-  for (long k = first; k < first + length; ++k)
-    if (g[std::size_t(k)] != w.gesture || !valid[std::size_t(k)]) return w.first;
+  if (first < 0 || first + length > long(session_size)) return w.first;
+  for (long k = first; k < first + length; ++k) {
+    const Eigen::Index i = Eigen::Index(k - long(rows_first));
+    if (int(rows(i, rl.gesture())) != w.gesture || rows(i, rl.valid()) == 0.0f) return w.first;
+  }
   return std::size_t(first);
 }
 
@@ -88,6 +91,7 @@ void Augmenter::fill_batch(const std::vector<WindowRef>& windows, std::size_t be
     return;
   }
   const int c = windows[begin].session->aligned->channels();
+  const RowLayout rl{c};
   emg.setZero(c, l.cols());
   quat.setZero(4, l.cols());
   for (std::size_t i = begin; i < end; ++i) {
@@ -97,8 +101,14 @@ void Augmenter::fill_batch(const std::vector<WindowRef>& windows, std::size_t be
     // The draws of a window, always in this order: shift, rotation, gains,
     // gain field, noise (a kind that is off draws nothing).
     const int delta = max_shift_ > 0 ? int(rng_.below(std::uint64_t(2 * max_shift_ + 1))) - max_shift_ : 0;
-    const std::size_t first = shifted_start(s, win, l.t, delta);
-    window_ = s.aligned->emg.block(Eigen::Index(first), 0, l.t, c).transpose();
+    // The rows a shift can reach, read once.
+    const std::size_t size = session_samples(s);
+    const std::size_t lo = win.first > std::size_t(max_shift_) ? win.first - std::size_t(max_shift_) : 0;
+    const std::size_t hi = std::min(size, win.first + std::size_t(l.t) + std::size_t(max_shift_));
+    session_rows(s, lo, hi - lo, rows_);
+    const std::size_t first = shifted_start(win, l.t, delta, rows_, lo, size, rl);
+    const auto window_rows = rows_.middleRows(Eigen::Index(first - lo), l.t);
+    window_ = window_rows.leftCols(c).transpose();
     const RingLayout rings = o_.needs_layout() ? ring_layout(s.layout, c, s.source) : RingLayout{};
     if (o_.electrode_shift > 0) {
       const double turn = rng_.uniform(-o_.electrode_shift, o_.electrode_shift);
@@ -126,7 +136,7 @@ void Augmenter::fill_batch(const std::vector<WindowRef>& windows, std::size_t be
       }
     }
     emg.middleCols(l.first(n), l.t) = window_;
-    if (s.aligned->wrist.rows() > 0) quat.middleCols(l.first(n), l.t) = s.aligned->wrist.block(Eigen::Index(first), 0, l.t, 4).transpose();
+    quat.middleCols(l.first(n), l.t) = window_rows.middleCols(rl.wrist(), 4).transpose();
   }
 }
 

@@ -15,10 +15,12 @@ FeatureRows feature_rows(const std::vector<SessionData>& split, const signal::Wi
   if (windows.empty()) return f;
   const int c = windows.front().session->aligned->channels();
   f.x.resize(Eigen::Index(windows.size()), features.size(c));
+  io::Rows<float> rows;
   for (std::size_t i = 0; i < windows.size(); ++i) {
     const SessionData& s = *windows[i].session;
     const signal::Window& w = s.windows[windows[i].window];
-    const auto block = s.aligned->emg.block(Eigen::Index(w.first), 0, samples.length, c).transpose();
+    session_rows(s, w.first, std::size_t(samples.length), rows);
+    const auto block = rows.leftCols(c).transpose();
     f.x.row(Eigen::Index(i)) = features.extract(block.cast<double>()).transpose();
     f.y.push_back(w.gesture);
   }

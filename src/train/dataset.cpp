@@ -3,25 +3,62 @@
 #include <cmath>
 
 #include "midhmi/core/error.hpp"
+#include "midhmi/train/session_range.hpp"
 
 namespace midhmi::train {
 namespace {
 
-std::vector<SessionData> align_split(const std::vector<const io::Recording*>& recs, const std::vector<std::string>& sources,
-                                     std::size_t& next_source, const DatasetOptions& o) {
-  std::vector<SessionData> out;
-  for (const io::Recording* r : recs) {
-    SessionData d;
-    d.source = next_source < sources.size() ? sources[next_source] : r->subject + "/" + r->session;
-    if (r->emg) d.layout = r->emg->layout;
-    ++next_source;
-    d.aligned = std::make_shared<const signal::AlignedSession>(signal::align_session(*r, o.align, d.source));
-    out.push_back(std::move(d));
-  }
+// What a spilled session keeps in memory: its names, rate and gaps, and
+// its channel count (emg of 0 rows).
+std::shared_ptr<const signal::AlignedSession> names_only(const signal::AlignedSession& a) {
+  auto out = std::make_shared<signal::AlignedSession>();
+  out->subject = a.subject;
+  out->session = a.session;
+  out->rate_hz = a.rate_hz;
+  out->gesture_names = a.gesture_names;
+  out->gaps = a.gaps;
+  out->emg.resize(0, a.emg.cols());
   return out;
 }
 
+// A session's sEMG mapped per channel so that its own range becomes `to`.
+double range_gain(const signal::EmgRange& to, const signal::EmgRange& own, Eigen::Index c) {
+  return (to.max[c] - to.min[c]) / (own.max[c] - own.min[c]);
+}
+
+void map_range(SessionData& s, const signal::EmgRange& to, const signal::EmgRange& own) {
+  if (!s.spilled) {
+    auto mapped = std::make_shared<signal::AlignedSession>(*s.aligned);
+    for (Eigen::Index c = 0; c < mapped->emg.cols(); ++c) {
+      const double gain = range_gain(to, own, c);
+      mapped->emg.col(c) = ((mapped->emg.col(c).cast<double>().array() - own.min[c]) * gain + to.min[c]).cast<float>().matrix();
+    }
+    s.aligned = mapped;
+    return;
+  }
+  // In the scratch file, a block at a time, by the same arithmetic.
+  const SpilledRows& r = *s.spilled;
+  constexpr std::size_t kBlock = 4096;
+  io::Rows<float> block;
+  for (std::size_t first = 0; first < r.rows; first += kBlock) {
+    read_rows(r, first, std::min(kBlock, r.rows - first), block);
+    for (Eigen::Index c = 0; c < r.layout.channels; ++c) {
+      const double gain = range_gain(to, own, c);
+      block.col(c) = ((block.col(c).cast<double>().array() - own.min[c]) * gain + to.min[c]).cast<float>().matrix();
+    }
+    r.file->write(r.offset + std::uint64_t(first) * std::uint64_t(r.layout.width()) * sizeof(float), block.data(),
+                  std::size_t(block.size()));
+  }
+}
+
 }  // namespace
+
+std::size_t session_samples(const SessionData& s) noexcept { return s.spilled ? s.spilled->rows : s.aligned->size(); }
+
+void session_rows(const SessionData& s, std::size_t first, std::size_t count, io::Rows<float>& out) {
+  if (s.spilled) read_rows(*s.spilled, first, count, out);
+  else copy_rows(*s.aligned, first, count, out);
+}
 
 Dataset build_dataset(const std::vector<const io::Recording*>& train, const std::vector<const io::Recording*>& validation,
                       const std::vector<const io::Recording*>& test, const std::vector<std::string>& sources,
@@ -29,35 +66,48 @@ Dataset build_dataset(const std::vector<const io::Recording*>& train, const std:
   if (train.empty()) throw InputError("no training recordings");
   Dataset d;
   std::size_t next = 0;
-  d.train = align_split(train, sources, next, o);
-  d.validation = align_split(validation, sources, next, o);
-  d.test = align_split(test, sources, next, o);
-  const SessionData& first = d.train.front();
-  d.channels = first.aligned->channels();
-  d.rate_hz = first.aligned->rate_hz;
-  d.classes = first.aligned->gesture_names;
-  if (d.classes.empty()) throw InputError(first.source + ": no labels (stream 'labels') to train the gesture network on");
-  d.samples = signal::window_samples(o.timing, d.rate_hz);
+  std::string first_source;
   signal::WindowOptions wo;
-  wo.samples = d.samples;
   wo.exclude_straddling = o.exclude_straddling;
-  for (auto* split : {&d.train, &d.validation, &d.test}) {
-    for (auto& s : *split) {
-      if (s.aligned->channels() != d.channels)
-        throw InputError(s.source + ": " + std::to_string(s.aligned->channels()) + " sEMG channels, " + first.source + " has " +
+  // One recording at a time: aligned, checked against the first, cut into
+  // windows and, with a scratch file, spilled before the next is aligned.
+  for (auto [recs, split] : {std::pair{&train, &d.train}, std::pair{&validation, &d.validation}, std::pair{&test, &d.test}}) {
+    for (const io::Recording* r : *recs) {
+      SessionData s;
+      s.source = next < sources.size() ? sources[next] : r->subject + "/" + r->session;
+      ++next;
+      if (r->emg) s.layout = r->emg->layout;
+      auto aligned = std::make_shared<const signal::AlignedSession>(signal::align_session(*r, o.align, s.source));
+      if (first_source.empty()) {
+        first_source = s.source;
+        d.channels = aligned->channels();
+        d.rate_hz = aligned->rate_hz;
+        d.classes = aligned->gesture_names;
+        if (d.classes.empty()) throw InputError(s.source + ": no labels (stream 'labels') to train the gesture network on");
+        d.samples = signal::window_samples(o.timing, d.rate_hz);
+        wo.samples = d.samples;
+      }
+      if (aligned->channels() != d.channels)
+        throw InputError(s.source + ": " + std::to_string(aligned->channels()) + " sEMG channels, " + first_source + " has " +
                          std::to_string(d.channels));
-      if (std::abs(s.aligned->rate_hz - d.rate_hz) > 1e-6 * d.rate_hz)
-        throw InputError(s.source + ": sEMG at " + std::to_string(s.aligned->rate_hz) + " Hz, " + first.source + " at " +
+      if (std::abs(aligned->rate_hz - d.rate_hz) > 1e-6 * d.rate_hz)
+        throw InputError(s.source + ": sEMG at " + std::to_string(aligned->rate_hz) + " Hz, " + first_source + " at " +
                          std::to_string(d.rate_hz) + " Hz");
-      if (s.aligned->gesture_names != d.classes)
-        throw InputError(s.source + ": its gesture names differ from those of " + first.source);
-      s.windows = signal::make_windows(*s.aligned, wo);
+      if (aligned->gesture_names != d.classes) throw InputError(s.source + ": its gesture names differ from those of " + first_source);
+      s.windows = signal::make_windows(*aligned, wo);
+      if (o.scratch) {
+        s.spilled = std::make_shared<const SpilledRows>(spill_rows(*aligned, o.scratch));
+        s.aligned = names_only(*aligned);
+      } else {
+        s.aligned = std::move(aligned);
+      }
+      split->push_back(std::move(s));
     }
   }
   if (d.validation.empty() && validation_tail > 0) {
     if (!(validation_tail < 1)) throw ConfigError("the validation tail must be a fraction below 1");
     for (auto& s : d.train) {
-      SessionData tail{s.source + " (tails)", s.layout, s.aligned, {}};
+      SessionData tail{s.source + " (tails)", s.layout, s.aligned, s.spilled, {}};
       std::vector<signal::Window> head;
       // Runs of windows of one label, consecutive in time: each gives the
       // last fraction of its windows to validation, and keeps for training
@@ -80,24 +130,19 @@ Dataset build_dataset(const std::vector<const io::Recording*>& train, const std:
       d.validation.push_back(std::move(tail));
     }
   }
-  std::vector<const signal::AlignedSession*> fit_on;
-  for (const auto& s : d.train) fit_on.push_back(s.aligned.get());
+  std::vector<const SessionData*> fit_on;
+  for (const auto& s : d.train) fit_on.push_back(&s);
   signal::EmgRangeOptions range = o.range;
   range.skip_samples = std::size_t(o.align.preprocessing.settling_samples());
-  d.range = signal::fit_emg_range(fit_on, range);
+  d.range = fit_session_range(fit_on, range);
   if (o.per_recording_range) {
     // A session's own range onto the split's; its validation tails share the mapped session.
     for (auto& s : d.train) {
       const std::shared_ptr<const signal::AlignedSession> original = s.aligned;
-      const signal::EmgRange own = signal::fit_emg_range({original.get()}, range);
-      auto mapped = std::make_shared<signal::AlignedSession>(*original);
-      for (Eigen::Index c = 0; c < mapped->emg.cols(); ++c) {
-        const double gain = (d.range.max[c] - d.range.min[c]) / (own.max[c] - own.min[c]);
-        mapped->emg.col(c) = ((mapped->emg.col(c).cast<double>().array() - own.min[c]) * gain + d.range.min[c]).cast<float>().matrix();
-      }
-      s.aligned = mapped;
+      const signal::EmgRange own = fit_session_range({&s}, range);
+      map_range(s, d.range, own);
       for (auto& v : d.validation)
-        if (v.aligned == original) v.aligned = mapped;
+        if (v.aligned == original) v.aligned = s.aligned;
     }
   }
   if (all_windows(d.train).empty()) throw InputError("the training recordings hold no complete labelled window");
@@ -114,16 +159,18 @@ std::vector<WindowRef> all_windows(const std::vector<SessionData>& split) {
 void fill_batch(const std::vector<WindowRef>& windows, std::size_t begin, std::size_t end, const nn::train::BatchLayout& l,
                 nn::Mat<float>& emg, nn::Mat<float>& quat) {
   const int c = windows[begin].session->aligned->channels();
+  const RowLayout rl{c};
   emg.setZero(c, l.cols());
   quat.setZero(4, l.cols());
+  io::Rows<float> rows;
   for (std::size_t i = begin; i < end; ++i) {
     const WindowRef& w = windows[i];
     const signal::Window& win = w.session->windows[w.window];
     const int n = int(i - begin);
-    emg.middleCols(l.first(n), l.t) = w.session->aligned->emg.block(Eigen::Index(win.first), 0, l.t, c).transpose();
-    // Without a wrist stream (sEMG-only networks) the quaternion rows stay zero.
-    if (w.session->aligned->wrist.rows() > 0)
-      quat.middleCols(l.first(n), l.t) = w.session->aligned->wrist.block(Eigen::Index(win.first), 0, l.t, 4).transpose();
+    session_rows(*w.session, win.first, std::size_t(l.t), rows);
+    emg.middleCols(l.first(n), l.t) = rows.leftCols(c).transpose();
+    // Without a wrist stream (sEMG-only networks) the quaternion columns are zero.
+    quat.middleCols(l.first(n), l.t) = rows.middleCols(rl.wrist(), 4).transpose();
   }
 }
 

@@ -94,9 +94,10 @@ StatisticsAdaptation adapt_statistics(const ParentModel& parent, const Recording
   {
     std::vector<double> rms;
     rms.reserve(windows.size());
+    io::Rows<float> rows;
     for (const WindowRef& w : windows) {
-      const auto block = w.session->aligned->emg.block(Eigen::Index(w.session->windows[w.window].first), 0, spec.length,
-                                                       cfg.emg_channels);
+      session_rows(*w.session, w.session->windows[w.window].first, std::size_t(spec.length), rows);
+      const auto block = rows.leftCols(cfg.emg_channels);
       rms.push_back(std::sqrt(block.cast<double>().array().square().mean()));
     }
     out.activity_ratio = percentile(rms, 0.9) / std::max(percentile(rms, 0.1), 1e-30);

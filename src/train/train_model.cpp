@@ -253,6 +253,7 @@ Dataset build_training_dataset(const TrainData& data, const TrainConfig& c, bool
   dopt.range.low_quantile = c.norm_low_quantile;
   dopt.range.high_quantile = c.norm_high_quantile;
   dopt.per_recording_range = c.per_recording_range;
+  if (!c.scratch_dir.empty()) dopt.scratch = std::make_shared<ScratchFile>(c.scratch_dir);
   std::vector<std::string> sources;
   for (const RecordingSet* set : {&data.train, &data.validation, &data.test})
     for (std::size_t i = 0; i < set->recordings.size(); ++i) sources.push_back(set->name_of(i));

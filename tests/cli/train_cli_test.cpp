@@ -123,6 +123,35 @@ TEST_F(TrainCli, SameSeedAndThreadsGiveTheSameBytes) {
   EXPECT_FALSE(a == c) << "another seed gives other weights";
 }
 
+// --scratch keeps the aligned sessions in a scratch file, read back a
+// window at a time: the same model byte for byte, with every reader of the
+// rows in play (augmentation with shifts, percentiles, per-recording
+// ranges, the baselines), and nothing left in the directory.
+TEST_F(TrainCli, AScratchFileGivesTheSameBytesAsMemory) {
+  const std::string common = "train --train " + session(1) + "," + session(2) + " --test " + session(3) +
+                             " --epochs 2 --force-epochs 1 --zupt-epochs 1 --threads 2 --quiet --seed 5"
+                             " --augment-gain 0.2 --augment-shift 0.02 --augment-electrode-shift 1 --augment-noise-snr 20"
+                             " --norm-percentiles 0.1,99.9 --normalise-per-recording";
+  const auto scratch = path("scratch");
+  std::filesystem::create_directories(scratch);
+  const auto memory = test::run_cli(common + " --out " + path("memory.safetensors").string() + " --metrics " + path("memory.json").string());
+  ASSERT_EQ(memory.exit_code, 0) << memory.err;
+  const auto spilled = test::run_cli(common + " --scratch " + scratch.string() + " --out " + path("spilled.safetensors").string() +
+                                     " --metrics " + path("spilled.json").string());
+  ASSERT_EQ(spilled.exit_code, 0) << spilled.err;
+  const std::string a = test::read_file(path("memory.safetensors")), b = test::read_file(path("spilled.safetensors"));
+  ASSERT_GT(a.size(), 10000u);
+  EXPECT_TRUE(a == b) << "the scratch file must change no byte of the model";
+  const json ma = json::parse(test::read_file(path("memory.json"))), mb = json::parse(test::read_file(path("spilled.json")));
+  EXPECT_EQ(ma.at("gesture"), mb.at("gesture"));
+  EXPECT_EQ(ma.at("baselines"), mb.at("baselines"));
+  EXPECT_TRUE(std::filesystem::is_empty(scratch)) << "the scratch file is unlinked";
+
+  const auto missing = test::run_cli(common + " --scratch " + (scratch / "nope").string() + " --out " + path("x.safetensors").string());
+  EXPECT_EQ(missing.exit_code, 2) << missing.err;
+  EXPECT_NE(missing.err.find("--scratch " + (scratch / "nope").string() + ": not a directory"), std::string::npos) << missing.err;
+}
+
 TEST_F(TrainCli, ExplicitSplitsWithoutValidationHoldOutSegmentTails) {
   const auto r = test::run_cli("train --train " + session(1) + "," + session(2) + " --out " + path("tails.safetensors").string() +
                                " --metrics " + path("tails.json").string() + " --epochs 2 --no-force --no-stationarity --threads 1");

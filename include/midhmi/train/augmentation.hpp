@@ -89,6 +89,7 @@ class Augmenter {
   Rng rng_;
   int max_shift_ = 0;
   nn::Mat<float> window_, rotated_;
+  io::Rows<float> rows_;  // the session rows a window and its shifts can reach
   std::vector<double> log_gain_;
 };
 

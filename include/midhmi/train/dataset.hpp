@@ -11,6 +11,7 @@
 #include "midhmi/signal/aligned_session.hpp"
 #include "midhmi/signal/emg_range.hpp"
 #include "midhmi/signal/windows.hpp"
+#include "midhmi/train/session_rows.hpp"
 
 namespace midhmi::train {
 
@@ -25,14 +26,29 @@ struct DatasetOptions {
   /// normalised by their own range, as a new user's data will be when the
   /// model is adapted to them (the normalisation is refitted there).
   bool per_recording_range = false;
+  /// Where the sessions' rows go once their windows are cut (nullptr: they
+  /// stay in memory). With a scratch file a session in memory is its
+  /// names and windows only, and build_dataset holds one recording's
+  /// rows at a time: the same windows, the same values, read back a
+  /// window at a time (session_rows.hpp).
+  std::shared_ptr<ScratchFile> scratch;
 };
 
 struct SessionData {
   std::string source;
   std::string layout;                     ///< the recording's electrode layout ("1x8", "4x16"; empty: unknown)
-  std::shared_ptr<const signal::AlignedSession> aligned;  ///< shared by a session's training and tail windows
+  /// Shared by a session's training and tail windows. Spilled: the names,
+  /// rate and gaps only (its emg has 0 rows and the session's columns).
+  std::shared_ptr<const signal::AlignedSession> aligned;
+  std::shared_ptr<const SpilledRows> spilled;  ///< the rows in the scratch file; nullptr: in `aligned`
   std::vector<signal::Window> windows;
 };
+
+/// The session's sEMG samples.
+std::size_t session_samples(const SessionData& s) noexcept;
+/// Rows [first, first + count) of the session (session_rows.hpp's layout),
+/// from memory or its scratch file, into `out`.
+void session_rows(const SessionData& s, std::size_t first, std::size_t count, io::Rows<float>& out);
 
 struct Dataset {
   std::vector<SessionData> train, validation, test;

@@ -64,6 +64,11 @@ struct TrainConfig {
   /// channel (0, 1: the minimum and maximum), recorded in the metadata.
   double norm_low_quantile = 0.0, norm_high_quantile = 1.0;
   bool per_recording_range = false;                    ///< DatasetOptions::per_recording_range (training on many people)
+  /// Empty: the sessions' rows stay in memory. A directory: once a
+  /// recording is aligned and cut into windows, its rows go to an unlinked
+  /// scratch file there and are read back a window at a time (the same
+  /// values: the same model, byte for byte; docs/training.md, "Memory").
+  std::filesystem::path scratch_dir;
 
   // What to train, and how.
   bool train_force = true;                             ///< MCF-Nets, when the recordings have force

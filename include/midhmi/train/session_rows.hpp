@@ -1,0 +1,81 @@
+#pragma once
+// What training reads of a session, one row of floats per sEMG sample:
+//   [0, C)      the sEMG channels (after preprocessing)
+//   C .. C+3    the wrist quaternion (w, x, y, z); zero without a wrist stream
+//   C+4         the label index (-1 unlabelled)
+//   C+5         1 where the sample is valid, 0 in a gap
+// A session keeps them in memory (its AlignedSession) or spills them to a
+// scratch file, from which training reads them a window at a time: the
+// memory of training then holds windows and their addresses, not the
+// recordings (docs/training.md, "Memory").
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "midhmi/io/recording.hpp"
+
+namespace midhmi::signal {
+struct AlignedSession;
+}
+
+namespace midhmi::train {
+
+/// Where the columns of a session row are, for C sEMG channels.
+struct RowLayout {
+  int channels = 0;  ///< C
+  int wrist() const noexcept { return channels; }        ///< first of the 4 quaternion columns
+  int gesture() const noexcept { return channels + 4; }  ///< the label column
+  int valid() const noexcept { return channels + 5; }    ///< the valid column
+  int width() const noexcept { return channels + 6; }    ///< floats per row
+};
+
+/// A file of float rows that no one else sees: created in `dir` and
+/// unlinked at once (O_TMPFILE where the file system has it), so it goes
+/// when the last handle closes, whatever ends the process. Reads are
+/// thread-safe (pread); appends and writes are not, and come before them.
+class ScratchFile {
+ public:
+  /// Error naming `dir` when no file can be created there.
+  explicit ScratchFile(const std::filesystem::path& dir);
+  ~ScratchFile();
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+
+  /// Appends `n` floats; returns where they begin (bytes).
+  std::uint64_t append(const float* data, std::size_t n);
+  /// Writes `n` floats at `offset` over what was appended there.
+  void write(std::uint64_t offset, const float* data, std::size_t n);
+  /// Reads `n` floats at `offset` into `out`.
+  void read(std::uint64_t offset, float* out, std::size_t n) const;
+  /// Bytes appended.
+  std::uint64_t size() const noexcept { return end_; }
+  /// The directory it lives in, for messages.
+  const std::filesystem::path& dir() const noexcept { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  int fd_ = -1;
+  std::uint64_t end_ = 0;
+};
+
+/// A session's rows in a scratch file.
+struct SpilledRows {
+  std::shared_ptr<ScratchFile> file;
+  std::uint64_t offset = 0;  ///< of row 0, bytes
+  std::size_t rows = 0;      ///< sEMG samples
+  RowLayout layout;
+};
+
+/// Writes every row of `s` to `file`, a block at a time.
+SpilledRows spill_rows(const signal::AlignedSession& s, const std::shared_ptr<ScratchFile>& file);
+
+/// Rows [first, first + count) of a session in memory, in the layout above,
+/// into `out` (resized to count x width).
+void copy_rows(const signal::AlignedSession& s, std::size_t first, std::size_t count, io::Rows<float>& out);
+
+/// The same rows from the scratch file.
+void read_rows(const SpilledRows& s, std::size_t first, std::size_t count, io::Rows<float>& out);
+
+}  // namespace midhmi::train

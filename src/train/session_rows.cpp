@@ -1,0 +1,101 @@
+#include "midhmi/train/session_rows.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+
+#include "midhmi/core/error.hpp"
+#include "midhmi/signal/aligned_session.hpp"
+
+namespace midhmi::train {
+namespace {
+
+std::string system_error(const std::string& what) { return what + ": " + std::strerror(errno); }
+
+int open_unlinked(const std::filesystem::path& dir) {
+#ifdef O_TMPFILE
+  const int fd = ::open(dir.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+  if (fd >= 0) return fd;
+#endif
+  // A file system without O_TMPFILE: a named file, unlinked at once.
+  std::string name = (dir / "midhmi-train-XXXXXX").string();
+  const int named = ::mkstemp(name.data());
+  if (named < 0) return -1;
+  ::unlink(name.c_str());
+  return named;
+}
+
+}  // namespace
+
+ScratchFile::ScratchFile(const std::filesystem::path& dir) : dir_(dir), fd_(open_unlinked(dir)) {
+  if (fd_ < 0) throw Error(system_error("cannot create a scratch file for the training data in " + dir.string()));
+}
+
+ScratchFile::~ScratchFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::uint64_t ScratchFile::append(const float* data, std::size_t n) {
+  const std::uint64_t at = end_;
+  write(at, data, n);
+  return at;
+}
+
+void ScratchFile::write(std::uint64_t offset, const float* data, std::size_t n) {
+  const auto* p = reinterpret_cast<const char*>(data);
+  std::size_t left = n * sizeof(float);
+  while (left > 0) {
+    const ssize_t k = ::pwrite(fd_, p, left, off_t(offset));
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) throw Error(system_error("cannot write the training data's scratch file in " + dir_.string()));
+    p += k, offset += std::uint64_t(k), left -= std::size_t(k);
+  }
+  end_ = std::max(end_, offset);
+}
+
+void ScratchFile::read(std::uint64_t offset, float* out, std::size_t n) const {
+  auto* p = reinterpret_cast<char*>(out);
+  std::size_t left = n * sizeof(float);
+  while (left > 0) {
+    const ssize_t k = ::pread(fd_, p, left, off_t(offset));
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) throw Error(system_error("cannot read the training data's scratch file in " + dir_.string()));
+    p += k, offset += std::uint64_t(k), left -= std::size_t(k);
+  }
+}
+
+void copy_rows(const signal::AlignedSession& s, std::size_t first, std::size_t count, io::Rows<float>& out) {
+  const RowLayout l{s.channels()};
+  out.resize(Eigen::Index(count), l.width());
+  const auto f = Eigen::Index(first), n = Eigen::Index(count);
+  out.leftCols(l.channels) = s.emg.middleRows(f, n);
+  if (s.wrist.rows() > 0) out.middleCols(l.wrist(), 4) = s.wrist.middleRows(f, n);
+  else out.middleCols(l.wrist(), 4).setZero();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    out(k, l.gesture()) = float(s.gesture[std::size_t(f + k)]);
+    out(k, l.valid()) = s.valid[std::size_t(f + k)] ? 1.0f : 0.0f;
+  }
+}
+
+SpilledRows spill_rows(const signal::AlignedSession& s, const std::shared_ptr<ScratchFile>& file) {
+  SpilledRows out{file, file->size(), s.size(), RowLayout{s.channels()}};
+  constexpr std::size_t kBlock = 4096;
+  io::Rows<float> block;
+  for (std::size_t first = 0; first < s.size(); first += kBlock) {
+    copy_rows(s, first, std::min(kBlock, s.size() - first), block);
+    file->append(block.data(), std::size_t(block.size()));
+  }
+  return out;
+}
+
+void read_rows(const SpilledRows& s, std::size_t first, std::size_t count, io::Rows<float>& out) {
+  if (first + count > s.rows) throw Error("scratch rows " + std::to_string(first) + ".." + std::to_string(first + count) + " past the session's " +
+                                          std::to_string(s.rows));
+  out.resize(Eigen::Index(count), s.layout.width());
+  s.file->read(s.offset + std::uint64_t(first) * std::uint64_t(s.layout.width()) * sizeof(float), out.data(), std::size_t(out.size()));
+}
+
+}  // namespace midhmi::train
