@@ -126,14 +126,16 @@ int run_train(int argc, char** argv) {
   }
 
   train::TrainData data;
+  // With a scratch file the recordings' sEMG stays on disk until the dataset reads each in turn.
+  const bool lazy = !c.scratch_dir.empty();
   if (args.has("data")) {
     if (args.has("val") || args.has("test")) throw UsageError("--val and --test go with --train, not --data");
-    train::RecordingSet all = read_recordings(args.get_list("data"), "--data");
+    train::RecordingSet all = read_recordings(args.get_list("data"), "--data", lazy);
     data = train::split_by_subject(all);
   } else {
-    data.train = read_recordings(args.get_list("train"), "--train");
-    if (args.has("val")) data.validation = read_recordings(args.get_list("val"), "--val");
-    if (args.has("test")) data.test = read_recordings(args.get_list("test"), "--test");
+    data.train = read_recordings(args.get_list("train"), "--train", lazy);
+    if (args.has("val")) data.validation = read_recordings(args.get_list("val"), "--val", lazy);
+    if (args.has("test")) data.test = read_recordings(args.get_list("test"), "--test", lazy);
   }
   notice(std::to_string(data.train.recordings.size()) + " training, " + std::to_string(data.validation.recordings.size()) +
          " validation, " + std::to_string(data.test.recordings.size()) + " test recordings; " + std::to_string(c.threads) +

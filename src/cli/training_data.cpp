@@ -70,11 +70,15 @@ void refuse_conflicts(const Args& args, const train::TrainConfig& asked, const t
 }  // namespace
 
 
-train::RecordingSet read_recordings(const std::vector<std::string>& items, const std::string& option) {
+train::RecordingSet read_recordings(const std::vector<std::string>& items, const std::string& option, bool leave_emg_on_disk) {
   train::RecordingSet s;
   for (const auto& f : expand_inputs(items, {".h5", ".hdf5"}, ".h5 recordings", option)) {
     s.recordings.push_back(io::read_untrusted_recording(f));
     s.sources.push_back(f.string());
+    if (leave_emg_on_disk) {
+      train::drop_samples(s.recordings.back());
+      s.sample_files.push_back(f);
+    }
   }
   return s;
 }

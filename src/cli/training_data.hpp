@@ -14,7 +14,9 @@
 namespace midhmi::cli {
 
 /// The .h5 recordings of an option's items (folders in natural order).
-train::RecordingSet read_recordings(const std::vector<std::string>& items, const std::string& option);
+/// The recordings the items name (files, folders). With `leave_emg_on_disk`
+/// their sEMG samples are read again when the dataset is built (--scratch).
+train::RecordingSet read_recordings(const std::vector<std::string>& items, const std::string& option, bool leave_emg_on_disk = false);
 
 /// The options that decide the networks and their training: sizes,
 /// fusion, epochs, rates, normalisation, augmentation, seed and threads

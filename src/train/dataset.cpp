@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "midhmi/core/error.hpp"
+#include "midhmi/io/recording_file.hpp"
 #include "midhmi/train/session_range.hpp"
 
 namespace midhmi::train {
@@ -63,6 +64,17 @@ void session_rows(const SessionData& s, std::size_t first, std::size_t count, io
 Dataset build_dataset(const std::vector<const io::Recording*>& train, const std::vector<const io::Recording*>& validation,
                       const std::vector<const io::Recording*>& test, const std::vector<std::string>& sources,
                       const DatasetOptions& o, double validation_tail) {
+  const auto inputs = [](const std::vector<const io::Recording*>& rs) {
+    std::vector<RecordingInput> out;
+    for (const io::Recording* r : rs) out.push_back({r, {}});
+    return out;
+  };
+  return build_dataset_of(inputs(train), inputs(validation), inputs(test), sources, o, validation_tail);
+}
+
+Dataset build_dataset_of(const std::vector<RecordingInput>& train, const std::vector<RecordingInput>& validation,
+                         const std::vector<RecordingInput>& test, const std::vector<std::string>& sources,
+                         const DatasetOptions& o, double validation_tail) {
   if (train.empty()) throw InputError("no training recordings");
   Dataset d;
   std::size_t next = 0;
@@ -72,7 +84,10 @@ Dataset build_dataset(const std::vector<const io::Recording*>& train, const std:
   // One recording at a time: aligned, checked against the first, cut into
   // windows and, with a scratch file, spilled before the next is aligned.
   for (auto [recs, split] : {std::pair{&train, &d.train}, std::pair{&validation, &d.validation}, std::pair{&test, &d.test}}) {
-    for (const io::Recording* r : *recs) {
+    for (const RecordingInput& in : *recs) {
+      io::Recording reread;  // the whole recording, for this iteration only
+      if (!in.sample_file.empty()) reread = io::read_recording(in.sample_file);
+      const io::Recording* r = in.sample_file.empty() ? in.recording : &reread;
       SessionData s;
       s.source = next < sources.size() ? sources[next] : r->subject + "/" + r->session;
       ++next;

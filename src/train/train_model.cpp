@@ -11,6 +11,7 @@
 #include "midhmi/core/natural_order.hpp"
 #include "midhmi/core/sha256.hpp"
 #include "midhmi/core/version.hpp"
+#include "midhmi/io/recording_file.hpp"
 #include "midhmi/train/electrode_rotation.hpp"
 #include "midhmi/train/export.hpp"
 #include "midhmi/train/per_recording.hpp"
@@ -24,9 +25,10 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<const io::Recording*> pointers(const RecordingSet& s) {
-  std::vector<const io::Recording*> out;
-  for (const auto& r : s.recordings) out.push_back(&r);
+std::vector<RecordingInput> inputs(const RecordingSet& s) {
+  std::vector<RecordingInput> out;
+  for (std::size_t i = 0; i < s.recordings.size(); ++i)
+    out.push_back({&s.recordings[i], i < s.sample_files.size() ? s.sample_files[i] : std::filesystem::path()});
   return out;
 }
 
@@ -239,6 +241,22 @@ TrainConfig inherit_from_parent(TrainConfig c, const ParentModel& parent) {
   return c;
 }
 
+void drop_samples(io::Recording& r) {
+  if (r.emg) {
+    std::vector<double>().swap(r.emg->t);
+    r.emg->data.resize(0, r.emg->data.cols());
+  }
+  for (auto* imu : {&r.hand_imu, &r.forearm_imu})
+    if (*imu) {
+      io::ImuStream rates_only;
+      rates_only.rate_hz = (*imu)->rate_hz;
+      rates_only.gravity = (*imu)->gravity;
+      **imu = std::move(rates_only);
+    }
+  if (r.mocap) *r.mocap = io::MocapStream{};
+  if (r.truth) *r.truth = io::TruthStream{};
+}
+
 Dataset build_training_dataset(const TrainData& data, const TrainConfig& c, bool with_force) {
   if (data.train.recordings.empty()) throw InputError("no training recordings");
   const io::Recording& first = data.train.recordings.front();
@@ -257,7 +275,7 @@ Dataset build_training_dataset(const TrainData& data, const TrainConfig& c, bool
   std::vector<std::string> sources;
   for (const RecordingSet* set : {&data.train, &data.validation, &data.test})
     for (std::size_t i = 0; i < set->recordings.size(); ++i) sources.push_back(set->name_of(i));
-  return build_dataset(pointers(data.train), pointers(data.validation), pointers(data.test), sources, dopt,
+  return build_dataset_of(inputs(data.train), inputs(data.validation), inputs(data.test), sources, dopt,
                        data.validation.recordings.empty() ? c.validation_tail : 0.0);
 }
 
@@ -292,6 +310,7 @@ TrainData split_by_subject(const RecordingSet& all) {
     for (std::size_t i : idx) {
       s.recordings.push_back(all.recordings[i]);
       s.sources.push_back(all.sources[i]);
+      if (i < all.sample_files.size()) s.sample_files.push_back(all.sample_files[i]);
     }
     return s;
   };
@@ -350,6 +369,9 @@ TrainData turned_to_reference(const TrainData& data, const TrainConfig& c, bool 
                      " sEMG channels, the recordings have " + std::to_string(probe.channels));
   read_tensors(c.align_to->file, reference.state_dict());
   TrainData turned = data;
+  // Turning needs the samples: recordings whose sEMG was left on disk are read whole here.
+  for (std::size_t i = 0; i < turned.train.sample_files.size(); ++i) turned.train.recordings[i] = io::read_recording(turned.train.sample_files[i]);
+  turned.train.sample_files.clear();
   json steps = json::array();
   for (std::size_t i = 0; i < probe.train.size(); ++i) {
     const Rotation r = best_rotation(reference, {probe.train[i]}, probe);
@@ -531,9 +553,14 @@ void train_stationarity_network(Run& run) {
   if (!run.c.train_stationarity) return;
   const TrainData& data = run.data;
   const MlpTrainOptions& o = run.c.mlp;
+  // A recording whose samples were left in its file is read again, one at a time.
+  const auto samples_of = [&](const RecordingSet& set, std::size_t i) {
+    if (i < set.sample_files.size()) return stationarity_samples(io::read_recording(set.sample_files[i]), o);
+    return stationarity_samples(set.recordings[i], o);
+  };
   std::vector<StationaritySamples> train_parts, val_parts, test_parts;
   for (std::size_t i = 0; i < data.train.recordings.size(); ++i) {
-    auto s = stationarity_samples(data.train.recordings[i], o);
+    auto s = samples_of(data.train, i);
     if (!s) {
       run.note("no stationarity MLP: " + data.train.name_of(i) +
                " has neither a hand IMU with motion capture nor hand_stationary ground truth");
@@ -547,11 +574,12 @@ void train_stationarity_network(Run& run) {
       train_parts.push_back(std::move(*s));
     }
   }
-  for (const auto& r : data.validation.recordings)
-    if (auto s = stationarity_samples(r, o)) val_parts.push_back(std::move(*s));
-  for (const auto& r : data.test.recordings)
-    if (auto s = stationarity_samples(r, o)) test_parts.push_back(std::move(*s));
+  for (std::size_t i = 0; i < data.validation.recordings.size(); ++i)
+    if (auto s = samples_of(data.validation, i)) val_parts.push_back(std::move(*s));
+  for (std::size_t i = 0; i < data.test.recordings.size(); ++i)
+    if (auto s = samples_of(data.test, i)) test_parts.push_back(std::move(*s));
   const StationaritySamples train = concat(train_parts), val = concat(val_parts);
+  std::vector<StationaritySamples>().swap(train_parts);  // concatenated: the parts are not held twice
   TrainedModel& out = run.out;
   out.zupt = std::make_unique<StationarityMlpTrain<float>>(zupt_seed);
   if (run.parent && run.parent->metadata.networks.contains("zupt")) init_from_parent(*out.zupt, "zupt", *run.parent);

@@ -59,6 +59,14 @@ struct Dataset {
   std::vector<std::string> classes;       ///< the label names, the same in every recording
 };
 
+/// A recording for build_dataset_of: in memory, or with its samples left in
+/// its file, which is then read whole when its turn comes, aligned and
+/// released before the next (one recording's samples in memory at a time).
+struct RecordingInput {
+  const io::Recording* recording = nullptr;  ///< its streams; without sample_file, the sEMG samples too
+  std::filesystem::path sample_file;            ///< not empty: the file to read the recording from again
+};
+
 /// InputError naming the recording when the recordings disagree (channels,
 /// rate, label names) or the training split holds no window. `sources`
 /// names the recordings in order (train, then validation, then test).
@@ -68,6 +76,10 @@ struct Dataset {
 /// windows, the last ones) is held out for model selection: every gesture
 /// is in the validation split, and the training windows of a segment end
 /// before its tail begins, so no sample is in both.
+Dataset build_dataset_of(const std::vector<RecordingInput>& train, const std::vector<RecordingInput>& validation,
+                         const std::vector<RecordingInput>& test, const std::vector<std::string>& sources,
+                         const DatasetOptions& options, double validation_tail = 0.0);
+/// The same, every recording in memory.
 Dataset build_dataset(const std::vector<const io::Recording*>& train, const std::vector<const io::Recording*>& validation,
                       const std::vector<const io::Recording*>& test, const std::vector<std::string>& sources,
                       const DatasetOptions& options, double validation_tail = 0.0);

@@ -104,6 +104,11 @@ std::optional<nlohmann::json> preprocessing_setting(const std::string& value, co
 struct RecordingSet {
   std::vector<io::Recording> recordings;
   std::vector<std::string> sources;
+  /// Empty, or one file per recording whose samples were left there
+  /// (drop_samples): the dataset and the stationarity MLP read each file
+  /// again when its turn comes, so that one recording's samples are in
+  /// memory at a time.
+  std::vector<std::filesystem::path> sample_files;
   /// What messages call recording i: its source, or else its subject/session.
   std::string name_of(std::size_t i) const {
     return i < sources.size() ? sources[i] : recordings[i].subject + "/" + recordings[i].session;
@@ -113,6 +118,12 @@ struct RecordingSet {
 struct TrainData {
   RecordingSet train, validation, test;
 };
+
+/// Frees a recording's samples of sEMG, IMUs, motion capture and ground
+/// truth, keeping which streams it has, the sEMG's rate, layout and channel
+/// count, the IMUs' rates, and its labels and force (small, and read before
+/// the files are): RecordingSet::sample_files says where the samples are.
+void drop_samples(io::Recording& recording);
 
 /// What training made: the networks in training form, the file's metadata
 /// and the metrics of the test split (the validation split without one).
