@@ -146,6 +146,16 @@ const OptionTable<TrainConfig>& train_options() {
       {"seed", [](C& c, py::handle v) { c.seed = option_value<std::uint64_t>(v, "seed"); }, [](const C& c) { return py::cast(c.seed); },
        "seed of initialisation and shuffling"},
       integer("threads", &C::threads, 1, "worker threads (the same seed and thread count give the same file bit for bit)"),
+      {"scratch",
+       [](C& c, py::handle v) {
+         if (v.is_none()) return void(c.scratch_dir.clear());
+         const std::string dir = option_value<std::string>(v, "scratch");
+         if (!std::filesystem::is_directory(dir)) throw ConfigError("scratch: " + dir + " is not a directory");
+         c.scratch_dir = dir;
+       },
+       [](const C& c) { return c.scratch_dir.empty() ? py::object(py::none()) : py::cast(c.scratch_dir.string()); },
+       "a directory: the recordings given as paths leave their samples in their files and the aligned sessions go to "
+       "a scratch file there, read back a window at a time (the same model, byte for byte; None: in memory)"},
   };
   return table;
 }
@@ -156,8 +166,10 @@ TrainConfig default_config() {
   return c;
 }
 
-// Recordings given as paths (read here, named by their path) or midhmi.Recording objects.
-train::RecordingSet recording_set(py::handle items, const std::string& what) {
+// Recordings given as paths (read here, named by their path) or
+// midhmi.Recording objects. With `leave_samples`, a recording read from a
+// path keeps only what is small; its file is read again when needed.
+train::RecordingSet recording_set(py::handle items, const std::string& what, bool leave_samples = false) {
   train::RecordingSet s;
   if (items.is_none()) return s;
   if (py::isinstance<py::str>(items) || path_of(items) || py::hasattr(items, "emg"))
@@ -170,9 +182,15 @@ train::RecordingSet recording_set(py::handle items, const std::string& what) {
         s.recordings.push_back(io::read_recording(*path));
       }
       s.sources.push_back(*path);
+      if (leave_samples) {
+        train::drop_samples(s.recordings.back());
+        s.sample_files.resize(s.recordings.size());
+        s.sample_files.back() = *path;
+      }
     } else {
       const std::string name = what + "[" + std::to_string(i) + "]";
       s.recordings.push_back(recording_from_python(item, name));
+      if (leave_samples) s.sample_files.resize(s.recordings.size());  // in memory: no file
       const io::Recording& r = s.recordings.back();
       s.sources.push_back(r.subject.empty() && r.session.empty() ? name : r.subject + "_" + r.session);
     }
@@ -183,17 +201,18 @@ train::RecordingSet recording_set(py::handle items, const std::string& what) {
 
 // train, validation and test as `midhmi train` takes them: either `data`
 // (split 3:1:1 by session within each subject) or explicit lists.
-train::TrainData train_data(py::handle train, py::handle validation, py::handle test, py::handle data, const std::string& who) {
+train::TrainData train_data(py::handle train, py::handle validation, py::handle test, py::handle data, const std::string& who,
+                            bool leave_samples = false) {
   train::TrainData d;
   if (data.is_none() == train.is_none()) throw ConfigError(who + ": give exactly one of data= or train=");
   if (!data.is_none()) {
     if (!validation.is_none() || !test.is_none()) throw ConfigError(who + ": validation= and test= go with train=, not data=");
-    const train::RecordingSet all = recording_set(data, "data");
+    const train::RecordingSet all = recording_set(data, "data", leave_samples);
     d = train::split_by_subject(all);
   } else {
-    d.train = recording_set(train, "train");
-    d.validation = recording_set(validation, "validation");
-    d.test = recording_set(test, "test");
+    d.train = recording_set(train, "train", leave_samples);
+    d.validation = recording_set(validation, "validation", leave_samples);
+    d.test = recording_set(test, "test", leave_samples);
   }
   return d;
 }
@@ -387,7 +406,7 @@ void bind_training(py::module_& m) {
          std::optional<std::function<void(std::string)>> notice, const py::kwargs& kw) {
         TrainConfig c = default_config();
         apply_options(c, train_options(), kw, "train");
-        const train::TrainData d = train_data(train, validation, test, data, "train");
+        const train::TrainData d = train_data(train, validation, test, data, "train", !c.scratch_dir.empty());
         // The callbacks run on this thread, with the GIL taken back; a Python
         // exception in one (or Ctrl-C) ends the training with it.
         const train::Progress on_epoch = [&](const train::EpochReport& r) {

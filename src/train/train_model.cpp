@@ -310,7 +310,7 @@ TrainData split_by_subject(const RecordingSet& all) {
     for (std::size_t i : idx) {
       s.recordings.push_back(all.recordings[i]);
       s.sources.push_back(all.sources[i]);
-      if (i < all.sample_files.size()) s.sample_files.push_back(all.sample_files[i]);
+      if (!all.sample_files.empty()) s.sample_files.push_back(i < all.sample_files.size() ? all.sample_files[i] : std::filesystem::path());
     }
     return s;
   };
@@ -370,7 +370,8 @@ TrainData turned_to_reference(const TrainData& data, const TrainConfig& c, bool 
   read_tensors(c.align_to->file, reference.state_dict());
   TrainData turned = data;
   // Turning needs the samples: recordings whose sEMG was left on disk are read whole here.
-  for (std::size_t i = 0; i < turned.train.sample_files.size(); ++i) turned.train.recordings[i] = io::read_recording(turned.train.sample_files[i]);
+  for (std::size_t i = 0; i < turned.train.sample_files.size(); ++i)
+    if (!turned.train.sample_files[i].empty()) turned.train.recordings[i] = io::read_recording(turned.train.sample_files[i]);
   turned.train.sample_files.clear();
   json steps = json::array();
   for (std::size_t i = 0; i < probe.train.size(); ++i) {
@@ -555,7 +556,7 @@ void train_stationarity_network(Run& run) {
   const MlpTrainOptions& o = run.c.mlp;
   // A recording whose samples were left in its file is read again, one at a time.
   const auto samples_of = [&](const RecordingSet& set, std::size_t i) {
-    if (i < set.sample_files.size()) return stationarity_samples(io::read_recording(set.sample_files[i]), o);
+    if (i < set.sample_files.size() && !set.sample_files[i].empty()) return stationarity_samples(io::read_recording(set.sample_files[i]), o);
     return stationarity_samples(set.recordings[i], o);
   };
   std::vector<StationaritySamples> train_parts, val_parts, test_parts;

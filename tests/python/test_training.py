@@ -111,3 +111,16 @@ def test_adapt_statistics_writes_what_the_command_line_writes(myo_sessions, tmp_
     assert midhmi.Decoder(tmp_path / "py.safetensors").class_names == meta["networks"]["adf"]["classes"]
     with pytest.raises(midhmi.InputError, match="no recordings"):
         midhmi.adapt_statistics(parent, [])
+
+
+def test_a_scratch_directory_gives_the_same_file(myo_sessions, tmp_path):
+    s = myo_sessions
+    (tmp_path / "scratch").mkdir()
+    validation = [midhmi.read_recording(s[3])]
+    memory = midhmi.train(train=s[:3], validation=validation, test=[s[4]], **SMALL)
+    # Paths leave their samples in their files; a Recording object stays whole in memory.
+    spilled = midhmi.train(train=s[:3], validation=validation, test=[s[4]], scratch=str(tmp_path / "scratch"), **SMALL)
+    assert spilled.to_bytes() == memory.to_bytes()
+    assert list((tmp_path / "scratch").iterdir()) == []
+    with pytest.raises(midhmi.ConfigError, match="scratch: .* is not a directory"):
+        midhmi.train(train=s[:3], scratch=str(tmp_path / "nowhere"), **SMALL)

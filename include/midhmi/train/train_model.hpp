@@ -105,7 +105,8 @@ struct RecordingSet {
   std::vector<io::Recording> recordings;
   std::vector<std::string> sources;
   /// Empty, or one file per recording whose samples were left there
-  /// (drop_samples): the dataset and the stationarity MLP read each file
+  /// (drop_samples; an empty path: that recording is whole in memory):
+  /// the dataset and the stationarity MLP read each file
   /// again when its turn comes, so that one recording's samples are in
   /// memory at a time.
   std::vector<std::filesystem::path> sample_files;
