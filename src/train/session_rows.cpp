@@ -38,15 +38,9 @@ ScratchFile::~ScratchFile() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-std::uint64_t ScratchFile::append(const float* data, std::size_t n) {
-  const std::uint64_t at = end_;
-  write(at, data, n);
-  return at;
-}
-
-void ScratchFile::write(std::uint64_t offset, const float* data, std::size_t n) {
-  const auto* p = reinterpret_cast<const char*>(data);
-  std::size_t left = n * sizeof(float);
+void ScratchFile::write_bytes(std::uint64_t offset, const void* data, std::size_t bytes) {
+  const auto* p = static_cast<const char*>(data);
+  std::size_t left = bytes;
   while (left > 0) {
     const ssize_t k = ::pwrite(fd_, p, left, off_t(offset));
     if (k < 0 && errno == EINTR) continue;
@@ -56,9 +50,9 @@ void ScratchFile::write(std::uint64_t offset, const float* data, std::size_t n) 
   end_ = std::max(end_, offset);
 }
 
-void ScratchFile::read(std::uint64_t offset, float* out, std::size_t n) const {
-  auto* p = reinterpret_cast<char*>(out);
-  std::size_t left = n * sizeof(float);
+void ScratchFile::read_bytes(std::uint64_t offset, void* out, std::size_t bytes) const {
+  auto* p = static_cast<char*>(out);
+  std::size_t left = bytes;
   while (left > 0) {
     const ssize_t k = ::pread(fd_, p, left, off_t(offset));
     if (k < 0 && errno == EINTR) continue;

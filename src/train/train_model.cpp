@@ -47,6 +47,39 @@ StationaritySamples concat(const std::vector<StationaritySamples>& parts) {
   return out;
 }
 
+// Parts waiting in a scratch file for their concatenation, so that the
+// samples are never held twice: the same matrix as concat() of the parts.
+class SpilledParts {
+ public:
+  explicit SpilledParts(const std::filesystem::path& dir) : file_(dir) {}
+  void add(StationaritySamples&& p) {
+    extents_.push_back({file_.append(p.x.data(), std::size_t(p.x.size())), p.x.cols()});
+    out_.y.insert(out_.y.end(), p.y.begin(), p.y.end());
+    if (out_.label_source.empty()) out_.label_source = p.label_source;
+    p = StationaritySamples{};
+  }
+  StationaritySamples concat() {
+    Eigen::Index n = 0;
+    for (const auto& e : extents_) n += e.cols;
+    out_.x.resize(36, n);
+    Eigen::Index at = 0;
+    for (const auto& e : extents_) {
+      file_.read(e.offset, out_.x.col(at).data(), std::size_t(36 * e.cols));
+      at += e.cols;
+    }
+    return std::move(out_);
+  }
+
+ private:
+  struct Extent {
+    std::uint64_t offset;
+    Eigen::Index cols;
+  };
+  ScratchFile file_;
+  std::vector<Extent> extents_;
+  StationaritySamples out_;
+};
+
 // The last `fraction` of a trial's samples (in time) apart from the rest.
 std::pair<StationaritySamples, StationaritySamples> split_tail(const StationaritySamples& s, double fraction) {
   const Eigen::Index n = s.x.cols(), cut = Eigen::Index(std::lround(double(n) * (1 - fraction)));
@@ -560,6 +593,13 @@ void train_stationarity_network(Run& run) {
     return stationarity_samples(set.recordings[i], o);
   };
   std::vector<StationaritySamples> train_parts, val_parts, test_parts;
+  // With a scratch directory the training parts wait there until they are concatenated.
+  std::optional<SpilledParts> spilled;
+  if (!run.c.scratch_dir.empty()) spilled.emplace(run.c.scratch_dir);
+  const auto keep_train = [&](StationaritySamples&& p) {
+    if (spilled) spilled->add(std::move(p));
+    else train_parts.push_back(std::move(p));
+  };
   for (std::size_t i = 0; i < data.train.recordings.size(); ++i) {
     auto s = samples_of(data.train, i);
     if (!s) {
@@ -569,18 +609,18 @@ void train_stationarity_network(Run& run) {
     }
     if (data.validation.recordings.empty()) {
       auto [head, tail] = split_tail(*s, run.c.validation_tail > 0 ? run.c.validation_tail : 0.2);
-      train_parts.push_back(std::move(head));
+      keep_train(std::move(head));
       val_parts.push_back(std::move(tail));
     } else {
-      train_parts.push_back(std::move(*s));
+      keep_train(std::move(*s));
     }
   }
   for (std::size_t i = 0; i < data.validation.recordings.size(); ++i)
     if (auto s = samples_of(data.validation, i)) val_parts.push_back(std::move(*s));
   for (std::size_t i = 0; i < data.test.recordings.size(); ++i)
     if (auto s = samples_of(data.test, i)) test_parts.push_back(std::move(*s));
-  const StationaritySamples train = concat(train_parts), val = concat(val_parts);
-  std::vector<StationaritySamples>().swap(train_parts);  // concatenated: the parts are not held twice
+  const StationaritySamples train = spilled ? spilled->concat() : concat(train_parts), val = concat(val_parts);
+  std::vector<StationaritySamples>().swap(train_parts);
   TrainedModel& out = run.out;
   out.zupt = std::make_unique<StationarityMlpTrain<float>>(zupt_seed);
   if (run.parent && run.parent->metadata.networks.contains("zupt")) init_from_parent(*out.zupt, "zupt", *run.parent);

@@ -31,7 +31,7 @@ struct RowLayout {
   int width() const noexcept { return channels + 6; }    ///< floats per row
 };
 
-/// A file of float rows that no one else sees: created in `dir` and
+/// A file of numbers that no one else sees: created in `dir` and
 /// unlinked at once (O_TMPFILE where the file system has it), so it goes
 /// when the last handle closes, whatever ends the process. Reads are
 /// thread-safe (pread); appends and writes are not, and come before them.
@@ -43,18 +43,28 @@ class ScratchFile {
   ScratchFile(const ScratchFile&) = delete;
   ScratchFile& operator=(const ScratchFile&) = delete;
 
-  /// Appends `n` floats; returns where they begin (bytes).
-  std::uint64_t append(const float* data, std::size_t n);
-  /// Writes `n` floats at `offset` over what was appended there.
-  void write(std::uint64_t offset, const float* data, std::size_t n);
-  /// Reads `n` floats at `offset` into `out`.
-  void read(std::uint64_t offset, float* out, std::size_t n) const;
+  /// Appends `n` values; returns where they begin (bytes).
+  template <class T>
+  std::uint64_t append(const T* data, std::size_t n) {
+    const std::uint64_t at = end_;
+    write_bytes(at, data, n * sizeof(T));
+    return at;
+  }
+  /// Writes `n` values at `offset` over what was appended there.
+  template <class T>
+  void write(std::uint64_t offset, const T* data, std::size_t n) { write_bytes(offset, data, n * sizeof(T)); }
+  /// Reads `n` values at `offset` into `out`.
+  template <class T>
+  void read(std::uint64_t offset, T* out, std::size_t n) const { read_bytes(offset, out, n * sizeof(T)); }
   /// Bytes appended.
   std::uint64_t size() const noexcept { return end_; }
   /// The directory it lives in, for messages.
   const std::filesystem::path& dir() const noexcept { return dir_; }
 
  private:
+  void write_bytes(std::uint64_t offset, const void* data, std::size_t bytes);
+  void read_bytes(std::uint64_t offset, void* out, std::size_t bytes) const;
+
   std::filesystem::path dir_;
   int fd_ = -1;
   std::uint64_t end_ = 0;
