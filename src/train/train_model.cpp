@@ -536,6 +536,24 @@ int train_gesture_network(Run& run) {
   return rotation.steps;
 }
 
+// A fresh network holding a trained one's state (weights, buffers,
+// counters) and nothing else: the activations, gradients and batch buffers
+// of its training are freed (for the 64-channel MCF-Nets, about 90 MB each,
+// kept seven times over until the file is written).
+template <class Net>
+std::unique_ptr<Net> state_only(Net& trained, const std::string& prefix, std::unique_ptr<Net> fresh) {
+  const StateDict<float> from = trained.state_dict(prefix);
+  const StateDict<float> to = fresh->state_dict(prefix);
+  for (std::size_t i = 0; i < from.entries().size(); ++i) {
+    const auto& a = from.entries()[i];
+    const auto& b = to.entries()[i];
+    if (a.counter) b.counter->value = a.counter->value;
+    else b.tensor->value = a.tensor->value;
+  }
+  fresh->set_training(false);
+  return fresh;
+}
+
 // One MCF-Net per grasp gesture; a parent's namesake, turned as its ADF-Net was, starts it.
 void train_force_networks(Run& run, int rotation_steps) {
   const TrainConfig& c = run.c;
@@ -575,7 +593,7 @@ void train_force_networks(Run& run, int rotation_steps) {
     run.seconds["mcf." + name] = rep.seconds;
     run.out.metadata.networks["mcf." + name] = cfg.to_json();
     if (!run.scored->empty()) run.out.metrics["force"][name] = force_metrics(*net, d, *run.scored, int(g), c.mcf.sequence);
-    run.out.mcf.emplace(name, std::move(net));
+    run.out.mcf.emplace(name, state_only(*net, "mcf." + name, std::make_unique<McfNetTrain<float>>(cfg, net_seed)));
   }
 }
 
