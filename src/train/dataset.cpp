@@ -22,34 +22,28 @@ std::shared_ptr<const signal::AlignedSession> names_only(const signal::AlignedSe
   return out;
 }
 
-// A session's sEMG mapped per channel so that its own range becomes `to`.
-double range_gain(const signal::EmgRange& to, const signal::EmgRange& own, Eigen::Index c) {
-  return (to.max[c] - to.min[c]) / (own.max[c] - own.min[c]);
+// The first `channels` columns of `rows` mapped so that a session's own range becomes `to`.
+void map_channels(io::Rows<float>& rows, Eigen::Index channels, const signal::EmgRange& to, const signal::EmgRange& own) {
+  for (Eigen::Index c = 0; c < channels; ++c) {
+    const double gain = (to.max[c] - to.min[c]) / (own.max[c] - own.min[c]);
+    rows.col(c) = ((rows.col(c).cast<double>().array() - own.min[c]) * gain + to.min[c]).cast<float>().matrix();
+  }
 }
 
+// A session's sEMG mapped per channel so that its own range becomes `to`:
+// a mapped copy in memory, or rewritten in place in the scratch file.
 void map_range(SessionData& s, const signal::EmgRange& to, const signal::EmgRange& own) {
   if (!s.spilled) {
     auto mapped = std::make_shared<signal::AlignedSession>(*s.aligned);
-    for (Eigen::Index c = 0; c < mapped->emg.cols(); ++c) {
-      const double gain = range_gain(to, own, c);
-      mapped->emg.col(c) = ((mapped->emg.col(c).cast<double>().array() - own.min[c]) * gain + to.min[c]).cast<float>().matrix();
-    }
+    map_channels(mapped->emg, mapped->emg.cols(), to, own);
     s.aligned = mapped;
     return;
   }
-  // In the scratch file, a block at a time, by the same arithmetic.
   const SpilledRows& r = *s.spilled;
-  constexpr std::size_t kBlock = 4096;
-  io::Rows<float> block;
-  for (std::size_t first = 0; first < r.rows; first += kBlock) {
-    read_rows(r, first, std::min(kBlock, r.rows - first), block);
-    for (Eigen::Index c = 0; c < r.layout.channels; ++c) {
-      const double gain = range_gain(to, own, c);
-      block.col(c) = ((block.col(c).cast<double>().array() - own.min[c]) * gain + to.min[c]).cast<float>().matrix();
-    }
-    r.file->write(r.offset + std::uint64_t(first) * std::uint64_t(r.layout.width()) * sizeof(float), block.data(),
-                  std::size_t(block.size()));
-  }
+  for_each_row_block(r, 0, [&](std::size_t first, io::Rows<float>& block) {
+    map_channels(block, r.layout.channels, to, own);
+    r.file->write(r.offset_of(first), block.data(), std::size_t(block.size()));
+  });
 }
 
 }  // namespace

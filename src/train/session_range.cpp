@@ -14,15 +14,12 @@ namespace {
 // Every counted row of the spilled sessions (valid, past the skip), a block at a time.
 template <class F>
 void for_each_counted_row(const std::vector<const SessionData*>& sessions, std::size_t skip, F&& f) {
-  constexpr std::size_t kBlock = 4096;
-  io::Rows<float> block;
   for (const SessionData* s : sessions) {
     const SpilledRows& r = *s->spilled;
-    for (std::size_t first = std::min(skip, r.rows / 2); first < r.rows; first += kBlock) {
-      read_rows(r, first, std::min(kBlock, r.rows - first), block);
+    for_each_row_block(r, std::min(skip, r.rows / 2), [&](std::size_t, const io::Rows<float>& block) {
       for (Eigen::Index k = 0; k < block.rows(); ++k)
         if (block(k, r.layout.valid()) != 0.0f) f(block.row(k).data());
-    }
+    });
   }
 }
 

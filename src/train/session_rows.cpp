@@ -76,10 +76,9 @@ void copy_rows(const signal::AlignedSession& s, std::size_t first, std::size_t c
 
 SpilledRows spill_rows(const signal::AlignedSession& s, const std::shared_ptr<ScratchFile>& file) {
   SpilledRows out{file, file->size(), s.size(), RowLayout{s.channels()}};
-  constexpr std::size_t kBlock = 4096;
   io::Rows<float> block;
-  for (std::size_t first = 0; first < s.size(); first += kBlock) {
-    copy_rows(s, first, std::min(kBlock, s.size() - first), block);
+  for (std::size_t first = 0; first < s.size(); first += kRowBlock) {
+    copy_rows(s, first, std::min(kRowBlock, s.size() - first), block);
     file->append(block.data(), std::size_t(block.size()));
   }
   return out;
@@ -89,7 +88,7 @@ void read_rows(const SpilledRows& s, std::size_t first, std::size_t count, io::R
   if (first + count > s.rows) throw Error("scratch rows " + std::to_string(first) + ".." + std::to_string(first + count) + " past the session's " +
                                           std::to_string(s.rows));
   out.resize(Eigen::Index(count), s.layout.width());
-  s.file->read(s.offset + std::uint64_t(first) * std::uint64_t(s.layout.width()) * sizeof(float), out.data(), std::size_t(out.size()));
+  s.file->read(s.offset_of(first), out.data(), std::size_t(out.size()));
 }
 
 }  // namespace midhmi::train

@@ -8,6 +8,7 @@
 // scratch file, from which training reads them a window at a time: the
 // memory of training then holds windows and their addresses, not the
 // recordings (docs/training.md, "Memory").
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -76,7 +77,14 @@ struct SpilledRows {
   std::uint64_t offset = 0;  ///< of row 0, bytes
   std::size_t rows = 0;      ///< sEMG samples
   RowLayout layout;
+  /// Where row `row` begins in the file, bytes.
+  std::uint64_t offset_of(std::size_t row) const noexcept {
+    return offset + std::uint64_t(row) * std::uint64_t(layout.width()) * sizeof(float);
+  }
 };
+
+/// Rows read from the scratch file a block at a time.
+inline constexpr std::size_t kRowBlock = 4096;
 
 /// Writes every row of `s` to `file`, a block at a time.
 SpilledRows spill_rows(const signal::AlignedSession& s, const std::shared_ptr<ScratchFile>& file);
@@ -87,5 +95,15 @@ void copy_rows(const signal::AlignedSession& s, std::size_t first, std::size_t c
 
 /// The same rows from the scratch file.
 void read_rows(const SpilledRows& s, std::size_t first, std::size_t count, io::Rows<float>& out);
+
+/// f(first, block) for the rows from `from` to the end, kRowBlock at a time.
+template <class F>
+void for_each_row_block(const SpilledRows& s, std::size_t from, F&& f) {
+  io::Rows<float> block;
+  for (std::size_t first = from; first < s.rows; first += kRowBlock) {
+    read_rows(s, first, std::min(kRowBlock, s.rows - first), block);
+    f(first, block);
+  }
+}
 
 }  // namespace midhmi::train
