@@ -15,7 +15,8 @@ work=${3:-${TMPDIR:-/tmp}/midhmi-train-memory}
 midhmi="$build/midhmi"
 people=$((n + 2))
 data="$work/sim"
-if [ "$(cat "$work/people" 2>/dev/null)" != "$people" ]; then
+# A simulation of at least N + 2 people is reused (person k is the same whatever the count).
+if [ "$(cat "$work/people" 2>/dev/null || echo 0)" -lt "$people" ]; then
   rm -rf "$data"
   mkdir -p "$work"
   "$midhmi" simulate --out "$data" --profile midhmi --subjects "$people" --sessions 2 --grasp-s 10 --rest-s 3 --seed 101 --quiet

@@ -116,6 +116,8 @@ void add_training_options(Args& args) {
       .option("augment-gain-field", "SD", "augmentation: a gain that varies smoothly around the arm, exp of a random "
               "3-harmonic field of sd SD, per window, from the recording's layout (0: off)", "0")
       .flag("no-baselines", "skip LDA and the random forest on the same windows")
+      .option("baseline-windows", "N", "fit LDA and the random forest on at most N training windows, spread evenly "
+              "(0: all)", std::to_string(train::kBaselineWindowsBesideTraining))
       .option("scratch", "DIR", "keep the aligned training data in an unlinked scratch file in DIR, read back a window at "
               "a time, instead of in memory (the same model, byte for byte; for data larger than memory)")
       .option("seed", "N", "seed of initialisation and shuffling", "1")
@@ -171,6 +173,9 @@ train::TrainConfig training_config(const Args& args) {
     throw UsageError(std::string("--augment-*: ") + e.what());
   }
   c.baselines = !args.has("no-baselines");
+  const long baseline_windows = args.get_int("baseline-windows");
+  if (baseline_windows < 0) throw UsageError("--baseline-windows: a count of windows (0: all), got " + std::to_string(baseline_windows));
+  c.baseline.max_train_windows = std::size_t(baseline_windows);
   return c;
 }
 

@@ -143,6 +143,16 @@ const OptionTable<TrainConfig>& train_options() {
        [](const C& c) { return py::cast(!c.train_force); }, "skip the MCF-Nets"},
       {"no_stationarity", [](C& c, py::handle v) { c.train_stationarity = !option_value<bool>(v, "no_stationarity"); },
        [](const C& c) { return py::cast(!c.train_stationarity); }, "skip the stationarity MLP"},
+      {"no_baselines", [](C& c, py::handle v) { c.baselines = !option_value<bool>(v, "no_baselines"); },
+       [](const C& c) { return py::cast(!c.baselines); }, "skip LDA and the random forest on the same windows (in the metrics)"},
+      {"baseline_windows",
+       [](C& c, py::handle v) {
+         const long n = option_value<long>(v, "baseline_windows");
+         if (n < 0) throw ConfigError("baseline_windows must be 0 (all) or a count of windows");
+         c.baseline.max_train_windows = std::size_t(n);
+       },
+       [](const C& c) { return py::cast(c.baseline.max_train_windows); },
+       "fit the baselines on at most this many training windows, spread evenly (0: all)"},
       {"seed", [](C& c, py::handle v) { c.seed = option_value<std::uint64_t>(v, "seed"); }, [](const C& c) { return py::cast(c.seed); },
        "seed of initialisation and shuffling"},
       integer("threads", &C::threads, 1, "worker threads (the same seed and thread count give the same file bit for bit)"),

@@ -8,6 +8,7 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/random.hpp"
 #include "midhmi/signal/metrics.hpp"
+#include "midhmi/train/column_stream_sum.hpp"
 #include "midhmi/train/losses.hpp"
 
 #include "epoch_loop.hpp"
@@ -24,12 +25,34 @@ using nn::train::StateDict;
 
 namespace {
 
-// The contract's input at sample k: [a(k), w(k), a(k-1), w(k-1), ..., a(k-5), w(k-5)].
-void contract_input(const io::Rows<double>& acc, const io::Rows<double>& gyro, Eigen::Index k, Eigen::Ref<Eigen::VectorXd> x) {
-  for (int j = 0; j < 6; ++j) {
-    x.segment<3>(6 * j) = acc.row(k - j).transpose();
-    x.segment<3>(6 * j + 3) = gyro.row(k - j).transpose();
+// The readings of an IMU as the samples' store: acc then gyro, one column a reading.
+Eigen::MatrixXd readings(const io::Rows<double>& acc, const io::Rows<double>& gyro) {
+  Eigen::MatrixXd imu(6, acc.rows());
+  imu.topRows(3) = acc.transpose();
+  imu.bottomRows(3) = gyro.transpose();
+  return imu;
+}
+
+// z-scoring of the inputs: mean and population deviation over the samples,
+// each a column of the 36 x N matrix of their inputs. Summed as Eigen sums
+// that matrix's rows (ColumnStreamSum), so that the statistics, and so the
+// model file, are those of the matrix held whole.
+std::pair<Eigen::VectorXd, Eigen::VectorXd> input_statistics(const StationaritySamples& s) {
+  const auto n = Eigen::Index(s.size());
+  Eigen::VectorXd x(36);
+  ColumnStreamSum sum(36, n);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.input(i, x);
+    sum.add(x);
   }
+  const Eigen::VectorXd mean = sum.sums() / double(n);
+  ColumnStreamSum square(36, n);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.input(i, x);
+    square.add((x - mean).array().square().matrix());
+  }
+  const Eigen::VectorXd sd = (square.sums().array() / double(n)).sqrt().max(1e-6).matrix();
+  return {mean, sd};
 }
 
 }  // namespace
@@ -65,9 +88,9 @@ std::optional<StationaritySamples> stationarity_samples(const io::Recording& r, 
   } else {
     return std::nullopt;
   }
-  out.x.resize(36, Eigen::Index(n - 5));
+  out.imu = readings(imu.acc, imu.gyro);
   for (std::size_t k = 5; k < n; ++k) {
-    contract_input(imu.acc, imu.gyro, Eigen::Index(k), out.x.col(Eigen::Index(k - 5)));
+    out.newest.push_back(Eigen::Index(k));
     bool all = true;
     for (std::size_t j = 0; j < 6; ++j) all = all && still[k - j];
     out.y.push_back(all ? 1 : 0);
@@ -85,9 +108,9 @@ StationaritySamples stationarity_samples(const io::ImuCsv& trial) {
   }
   StationaritySamples out;
   out.label_source = trial.source + " labels";
-  out.x.resize(36, Eigen::Index(n > 5 ? n - 5 : 0));
+  out.imu = readings(acc, gyro);
   for (std::size_t k = 5; k < n; ++k) {
-    contract_input(acc, gyro, Eigen::Index(k), out.x.col(Eigen::Index(k - 5)));
+    out.newest.push_back(Eigen::Index(k));
     out.y.push_back(trial.samples[k].stationary_label == 1 ? 1 : 0);
   }
   return out;
@@ -96,11 +119,14 @@ StationaritySamples stationarity_samples(const io::ImuCsv& trial) {
 double mlp_accuracy(StationarityMlpTrain<float>& net, const StationaritySamples& s) {
   if (s.y.empty()) return 0;
   long right = 0;
-  constexpr Eigen::Index kBatch = 1024;
-  for (Eigen::Index b = 0; b < s.x.cols(); b += kBatch) {
-    const Eigen::Index e = std::min(s.x.cols(), b + kBatch);
-    const auto logits = net.forward(s.x.middleCols(b, e - b).cast<float>());
-    for (Eigen::Index i = 0; i < logits.cols(); ++i) right += argmax(logits, i) == s.y[std::size_t(b + i)];
+  constexpr std::size_t kBatch = 1024;
+  nn::Mat<float> x;
+  for (std::size_t b = 0; b < s.size(); b += kBatch) {
+    const std::size_t e = std::min(s.size(), b + kBatch);
+    x.resize(36, Eigen::Index(e - b));
+    for (std::size_t i = b; i < e; ++i) s.input(i, x.col(Eigen::Index(i - b)));
+    const auto logits = net.forward(x);
+    for (Eigen::Index i = 0; i < logits.cols(); ++i) right += argmax(logits, i) == s.y[b + std::size_t(i)];
   }
   return double(right) / double(s.y.size());
 }
@@ -111,14 +137,12 @@ NetworkReport train_mlp(StationarityMlpTrain<float>& net, const StationaritySamp
   const auto t_start = Clock::now();
   if (train.y.empty()) throw InputError("zupt: no samples to train the stationarity MLP on");
   net.set_thread_pool(pool);
-  const Eigen::VectorXd mean = train.x.rowwise().mean();
-  const Eigen::VectorXd sd =
-      ((train.x.colwise() - mean).array().square().rowwise().sum() / double(train.x.cols())).sqrt().max(1e-6).matrix();
+  const auto [mean, sd] = input_statistics(train);
   net.set_standardisation(mean.cast<float>(), sd.cast<float>());
   const StateDict<float> state = net.state_dict();
   Optimiser opt(state, o.optimiser);
   Rng rng(seed);
-  std::vector<Eigen::Index> order(std::size_t(train.x.cols()));
+  std::vector<Eigen::Index> order(train.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = Eigen::Index(i);
   const StationaritySamples& val = validation ? *validation : train;
   NetworkReport rep;
@@ -136,7 +160,7 @@ NetworkReport train_mlp(StationarityMlpTrain<float>& net, const StationaritySamp
       x.resize(36, Eigen::Index(e - b));
       targets.clear();
       for (std::size_t i = b; i < e; ++i) {
-        x.col(Eigen::Index(i - b)) = train.x.col(order[i]).cast<float>();
+        train.input(std::size_t(order[i]), x.col(Eigen::Index(i - b)));
         targets.push_back(train.y[std::size_t(order[i])]);
       }
       net.zero_grad();

@@ -32,39 +32,43 @@ std::vector<RecordingInput> inputs(const RecordingSet& s) {
   return out;
 }
 
+// Appends a part's samples, their readings at the end of the store.
+void append_samples(StationaritySamples& out, Eigen::Index first_reading, StationaritySamples&& p) {
+  for (const Eigen::Index k : p.newest) out.newest.push_back(first_reading + k);
+  out.y.insert(out.y.end(), p.y.begin(), p.y.end());
+  if (out.label_source.empty()) out.label_source = p.label_source;
+}
+
 StationaritySamples concat(const std::vector<StationaritySamples>& parts) {
   StationaritySamples out;
   Eigen::Index n = 0;
-  for (const auto& p : parts) n += p.x.cols();
-  out.x.resize(36, n);
+  for (const auto& p : parts) n += p.imu.cols();
+  out.imu.resize(6, n);
   Eigen::Index at = 0;
   for (const auto& p : parts) {
-    out.x.middleCols(at, p.x.cols()) = p.x;
-    at += p.x.cols();
-    out.y.insert(out.y.end(), p.y.begin(), p.y.end());
-    if (out.label_source.empty()) out.label_source = p.label_source;
+    out.imu.middleCols(at, p.imu.cols()) = p.imu;
+    append_samples(out, at, StationaritySamples{{}, p.newest, p.y, p.label_source});
+    at += p.imu.cols();
   }
   return out;
 }
 
-// Parts waiting in a scratch file for their concatenation, so that the
-// samples are never held twice: the same matrix as concat() of the parts.
+// Parts whose readings wait in a scratch file for their concatenation, so
+// that they are never held twice: the same samples as concat() of the parts.
 class SpilledParts {
  public:
   explicit SpilledParts(const std::filesystem::path& dir) : file_(dir) {}
   void add(StationaritySamples&& p) {
-    extents_.push_back({file_.append(p.x.data(), std::size_t(p.x.size())), p.x.cols()});
-    out_.y.insert(out_.y.end(), p.y.begin(), p.y.end());
-    if (out_.label_source.empty()) out_.label_source = p.label_source;
+    extents_.push_back({file_.append(p.imu.data(), std::size_t(p.imu.size())), p.imu.cols()});
+    append_samples(out_, readings_, std::move(p));
+    readings_ += extents_.back().cols;
     p = StationaritySamples{};
   }
   StationaritySamples concat() {
-    Eigen::Index n = 0;
-    for (const auto& e : extents_) n += e.cols;
-    out_.x.resize(36, n);
+    out_.imu.resize(6, readings_);
     Eigen::Index at = 0;
     for (const auto& e : extents_) {
-      file_.read(e.offset, out_.x.col(at).data(), std::size_t(36 * e.cols));
+      file_.read(e.offset, out_.imu.col(at).data(), std::size_t(6 * e.cols));
       at += e.cols;
     }
     return std::move(out_);
@@ -77,19 +81,26 @@ class SpilledParts {
   };
   ScratchFile file_;
   std::vector<Extent> extents_;
+  Eigen::Index readings_ = 0;
   StationaritySamples out_;
 };
 
+// The samples [begin, end) of s, with the readings they read (their own and the five before).
+StationaritySamples sample_range(const StationaritySamples& s, std::size_t begin, std::size_t end) {
+  StationaritySamples out;
+  out.label_source = s.label_source;
+  if (end <= begin) return out;
+  const Eigen::Index first = s.newest[begin] - 5, last = s.newest[end - 1];
+  out.imu = s.imu.middleCols(first, last - first + 1);
+  for (std::size_t i = begin; i < end; ++i) out.newest.push_back(s.newest[i] - first);
+  out.y.assign(s.y.begin() + std::ptrdiff_t(begin), s.y.begin() + std::ptrdiff_t(end));
+  return out;
+}
+
 // The last `fraction` of a trial's samples (in time) apart from the rest.
 std::pair<StationaritySamples, StationaritySamples> split_tail(const StationaritySamples& s, double fraction) {
-  const Eigen::Index n = s.x.cols(), cut = Eigen::Index(std::lround(double(n) * (1 - fraction)));
-  StationaritySamples head, tail;
-  head.label_source = tail.label_source = s.label_source;
-  head.x = s.x.leftCols(cut);
-  tail.x = s.x.rightCols(n - cut);
-  head.y.assign(s.y.begin(), s.y.begin() + cut);
-  tail.y.assign(s.y.begin() + cut, s.y.end());
-  return {head, tail};
+  const std::size_t n = s.size(), cut = std::size_t(std::lround(double(n) * (1 - fraction)));
+  return {sample_range(s, 0, cut), sample_range(s, cut, n)};
 }
 
 // The recordings by file name: the model file says what it was trained on

@@ -28,8 +28,13 @@ def test_train_writes_what_the_command_line_writes(myo_sessions, tmp_path):
     m = midhmi.train(train=s[:3], validation=[s[3]], test=[s[4]], **SMALL)
     assert m.to_bytes() == (tmp_path / "cli.safetensors").read_bytes()
     cli_metrics = json.loads((tmp_path / "cli.json").read_text())
-    for k in ("gesture", "force", "stationarity", "split"):
+    for k in ("gesture", "force", "stationarity", "split", "baselines"):
         assert m.metrics[k] == cli_metrics[k], k
+    few = midhmi.train(train=s[:3], validation=[s[3]], test=[s[4]], baseline_windows=100, **SMALL)
+    assert few.to_bytes() == m.to_bytes()  # the baselines are in the metrics only
+    assert few.metrics["baselines"]["RF"]["train_windows"] == 100 < m.metrics["baselines"]["RF"]["train_windows"]
+    assert few.metrics["baselines"]["RF"]["windows"] == m.metrics["baselines"]["RF"]["windows"]
+    assert "baselines" not in midhmi.train(train=s[:3], test=[s[4]], no_baselines=True, **SMALL).metrics
     assert m.networks == list(cli_meta["networks"]) and "zupt" in m.networks
     # Progress after every epoch of every network.
     assert [(e["network"], e["epoch"]) for e in epochs[:3]] == [("adf", 1), ("adf", 2), ("mcf.CG", 1)]
@@ -52,6 +57,7 @@ def test_a_callback_s_exception_ends_the_training(myo_sessions):
 
 def test_options_are_the_command_line_s(myo_sessions):
     assert midhmi.TRAIN_OPTIONS["epochs"] == 50 and midhmi.TRAIN_OPTIONS["preprocessing"] == "auto"
+    assert midhmi.TRAIN_OPTIONS["baseline_windows"] == 100000 and midhmi.TRAIN_OPTIONS["no_baselines"] is False
     with pytest.raises(midhmi.ConfigError, match="^train: unknown option 'epoch' \\(known: fusion, no_attention, "):
         midhmi.train(train=myo_sessions[:2], epoch=3)
     with pytest.raises(midhmi.ConfigError, match="^train: kernel must be odd and positive$"):

@@ -461,6 +461,49 @@ TEST(Standardiser, RescuesKnnFromAFeatureInOtherUnits) {
   EXPECT_EQ(z.name(), "KNN");
 }
 
+TEST(Standardiser, InPlaceGivesTheSameValuesAsACopy) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(3.0, 7.0);
+  Eigen::MatrixXd X(41, 6);
+  for (Eigen::Index i = 0; i < X.size(); ++i) X.data()[i] = n(rng);
+  Standardiser z;
+  z.fit(X);
+  const Eigen::MatrixXd copy = z.transform_rows(X);
+  z.transform_rows_in_place(X);
+  EXPECT_TRUE(X.cwiseEqual(copy).all());  // bit for bit
+  Eigen::MatrixXd wrong(2, 5);
+  EXPECT_THROW(z.transform_rows_in_place(wrong), ConfigError);
+}
+
+TEST(StandardisedClassifier, FittedOnZScoresItIsTheClassifierFittedOnTheFeatures) {
+  // Several classifiers share one z-scored training set (the baselines):
+  // the same predictions and probabilities, bit for bit, as each fitting its own.
+  std::mt19937 rng(8);
+  Eigen::MatrixXd means(3, 3);
+  means << 0, 0, 0, 2, 0, 0, 0, 2, 0;
+  Eigen::Matrix3d L = Eigen::Matrix3d::Identity();
+  L(2, 2) = 40;
+  const Dataset train = gaussian_classes(means, L, 200, rng), test = gaussian_classes(means, L, 300, rng);
+  for (const char* name : {"LDA", "RF", "KNN"}) {
+    StandardisedClassifier own(make_classifier(name));
+    own.fit(train.X, train.y, 3);
+    Standardiser z;
+    z.fit(train.X);
+    Eigen::MatrixXd zx = train.X;
+    z.transform_rows_in_place(zx);
+    StandardisedClassifier shared(make_classifier(name));
+    shared.fit_standardised(z, zx, train.y, 3);
+    for (Eigen::Index i = 0; i < test.X.rows(); ++i) {
+      const Eigen::VectorXd x = test.X.row(i).transpose();
+      ASSERT_EQ(shared.predict(x), own.predict(x)) << name << " sample " << i;
+      ASSERT_TRUE(shared.predict_proba(x).cwiseEqual(own.predict_proba(x)).all()) << name << " sample " << i;
+    }
+    StandardisedClassifier unfitted(make_classifier(name));
+    EXPECT_THROW(unfitted.fit_standardised(Standardiser(), zx, train.y, 3), ConfigError) << name;
+    EXPECT_THROW(unfitted.fit_standardised(z, zx.leftCols(2), train.y, 3), ConfigError) << name;
+  }
+}
+
 // ------------------------------------------- every classifier, one suite
 
 struct Case {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "midhmi/models/model_file.hpp"
+#include "midhmi/train/baselines.hpp"
 #include "midhmi/train/train_model.hpp"
 #include "midhmi_test.hpp"
 #include "small_train_config.hpp"
@@ -68,6 +69,36 @@ TEST(TrainModel, TheBaselinesAreScoredOnTheSameTestWindows) {
   }
   c.baselines = false;
   EXPECT_FALSE(train_model(d, c).metrics.contains("baselines"));
+}
+
+TEST(TrainModel, TheBaselinesFitOnAtMostTheirShareOfTrainingWindows) {
+  const TrainData d = data_with_artefact();
+  TrainConfig c = small_config();
+  c.baseline.max_train_windows = 0;  // all
+  const auto all = train_model(d, c).metrics.at("baselines").at("LDA");
+  const long n = all.at("train_windows").get<long>();
+  ASSERT_GT(n, 40);
+  ASSERT_LE(n, long(kBaselineWindowsBesideTraining));  // so the default fits on all of them too
+  c.baseline.max_train_windows = std::size_t(n / 4);
+  const auto part = train_model(d, c).metrics.at("baselines").at("LDA");
+  EXPECT_EQ(part.at("train_windows").get<long>(), n / 4);
+  EXPECT_EQ(part.at("windows"), all.at("windows"));  // scored on every test window still
+  EXPECT_GT(part.at("CA").get<double>(), 0.9);  // a quarter, evenly spread, still has every class
+}
+
+TEST(SpreadWindows, KeepsWindowsEvenlyOverTheSplit) {
+  std::vector<WindowRef> w(10);
+  for (std::size_t i = 0; i < w.size(); ++i) w[i].window = i;
+  const auto pick = [&](std::size_t max) {
+    std::vector<std::size_t> out;
+    for (const auto& r : spread_windows(w, max)) out.push_back(r.window);
+    return out;
+  };
+  EXPECT_EQ(pick(4), (std::vector<std::size_t>{0, 2, 5, 7}));  // floor(i 10 / 4)
+  EXPECT_EQ(pick(1), (std::vector<std::size_t>{0}));
+  EXPECT_EQ(pick(0).size(), 10u);   // 0: all
+  EXPECT_EQ(pick(10).size(), 10u);
+  EXPECT_EQ(pick(99).size(), 10u);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // (the dataset's filters, windows and labels), z-scored on the training
 // windows, then LDA, the random forest or any classifier of
 // signal::make_classifier, scored on the same test windows as the network.
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -19,7 +20,19 @@ struct BaselineOptions {
   /// ZC and SSC thresholds in the recordings' units (uV, or the MYO's raw
   /// units) and their square: about the quantisation step or the noise.
   signal::FeatureThresholds thresholds{1.0, 1.0};
+  /// At most this many training windows, spread evenly over the split
+  /// (spread_windows); 0: all. A forest fitted on a million windows costs a
+  /// quarter of an hour and their feature rows gigabytes, and tells no
+  /// more than a tenth of them.
+  std::size_t max_train_windows = 0;
 };
+
+/// The baselines beside a trained model (`midhmi train`): at most this many training windows.
+inline constexpr std::size_t kBaselineWindowsBesideTraining = 100000;
+
+/// At most `max` of `windows` (all of them for max 0 or fewer windows):
+/// window floor(i n / max) for i < max, so each recording and class keeps its share.
+std::vector<WindowRef> spread_windows(const std::vector<WindowRef>& windows, std::size_t max);
 
 /// The feature rows of every window of a split (all_windows() order) and their labels.
 struct FeatureRows {
@@ -29,8 +42,8 @@ struct FeatureRows {
 FeatureRows feature_rows(const std::vector<SessionData>& split, const signal::WindowSamples& samples,
                          const signal::FeatureExtractor& features);
 
-/// Per classifier: {"CA", "macro_F1", "windows", "per_recording": {recording_key(source): {"CA", "windows"}}},
-/// trained on the dataset's training windows and scored on `scored`.
+/// Per classifier: {"CA", "macro_F1", "windows", "train_windows", "per_recording": {recording_key(source): {"CA", "windows"}}},
+/// trained on the dataset's training windows (at most options.max_train_windows) and scored on `scored`.
 /// InputError when the training split has no window.
 nlohmann::json classical_baselines(const Dataset& d, const std::vector<SessionData>& scored, const BaselineOptions& options);
 

@@ -84,7 +84,7 @@ struct TrainConfig {
   /// recognises it best (the recordings' layout), recorded in the provenance.
   std::optional<ParentModel> align_to;
   bool baselines = true;                               ///< LDA and the random forest on the same windows, in the metrics
-  BaselineOptions baseline;
+  BaselineOptions baseline{.max_train_windows = kBaselineWindowsBesideTraining};
 
   models::McfFusion mcf_fusion() const {
     return force_fusion ? *force_fusion : fusion == models::AdfFusion::emg_only ? models::McfFusion::emg_only : models::McfFusion::dual;

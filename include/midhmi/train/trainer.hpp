@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -112,11 +113,22 @@ NetworkReport train_mcf(McfNetTrain<float>& net, const Dataset& data, int gestur
 void predict_mcf(McfNetTrain<float>& net, const std::vector<std::vector<WindowRef>>& sequences,
                  const signal::WindowSamples& samples, std::vector<double>& estimates, std::vector<double>& targets);
 
-/// Samples for the stationarity MLP: the contract's 36 inputs and a label.
+/// Samples for the stationarity MLP: the contract's 36 inputs and a label,
+/// kept as the hand-IMU readings they are cut from (6 numbers a reading
+/// instead of 36 a sample): sample i reads the readings newest[i],
+/// newest[i] - 1, ..., newest[i] - 5.
 struct StationaritySamples {
-  Eigen::MatrixXd x;       ///< 36 x N
-  std::vector<int> y;      ///< 1 stationary, 0 moving
+  Eigen::MatrixXd imu;               ///< 6 x readings: acc (m/s^2), gyro (rad/s), parts one after another
+  std::vector<Eigen::Index> newest;  ///< per sample: the column of imu of its newest reading
+  std::vector<int> y;                ///< 1 stationary, 0 moving
   std::string label_source;
+
+  std::size_t size() const noexcept { return y.size(); }
+  /// Sample i's inputs, [a(k), w(k), a(k-1), w(k-1), ..., a(k-5), w(k-5)] (k = newest[i]).
+  template <class Vector>
+  void input(std::size_t i, Vector&& x) const {
+    for (Eigen::Index j = 0; j < 6; ++j) x.template segment<6>(6 * j) = imu.col(newest[i] - j).template cast<typename std::decay_t<Vector>::Scalar>();
+  }
 };
 
 /// From a recording's hand IMU, labelled by motion-capture speed, or by the

@@ -46,4 +46,9 @@ Eigen::MatrixXd Standardiser::transform_rows(const Eigen::MatrixXd& X) const {
   return ((X.rowwise() - mean_.transpose()).array().rowwise() / scale_.transpose().array()).matrix();
 }
 
+void Standardiser::transform_rows_in_place(Eigen::MatrixXd& X) const {
+  check_dimension(X.cols());
+  X = ((X.rowwise() - mean_.transpose()).array().rowwise() / scale_.transpose().array()).matrix();
+}
+
 }  // namespace midhmi::signal

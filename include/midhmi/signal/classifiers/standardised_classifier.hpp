@@ -17,6 +17,11 @@ class StandardisedClassifier final : public Classifier {
   explicit StandardisedClassifier(std::unique_ptr<Classifier> inner);
 
   void fit(const Eigen::MatrixXd& X, const std::vector<int>& y, int n_classes) override;
+  /// fit() when the training set is already z-scored: `z` is
+  /// `standardiser.transform_rows(X)` for the X it was fitted on. Several
+  /// classifiers on one training set then share one z-scored copy.
+  void fit_standardised(const Standardiser& standardiser, const Eigen::MatrixXd& z, const std::vector<int>& y,
+                        int n_classes);
   int predict(const Eigen::VectorXd& x) const override;
   Eigen::VectorXd predict_proba(const Eigen::VectorXd& x) const override;
   /// The inner classifier's name.

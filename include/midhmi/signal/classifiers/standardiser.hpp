@@ -23,6 +23,8 @@ class Standardiser {
   Eigen::VectorXd transform(const Eigen::VectorXd& x) const;
   /// transform for every row of X.
   Eigen::MatrixXd transform_rows(const Eigen::MatrixXd& X) const;
+  /// transform_rows into X itself, the same values without a second matrix.
+  void transform_rows_in_place(Eigen::MatrixXd& X) const;
 
   /// Per feature.
   const Eigen::VectorXd& mean() const noexcept { return mean_; }
