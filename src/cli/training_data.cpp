@@ -219,7 +219,8 @@ void add_window_options(Args& args) {
       .option("preprocessing", "auto|none|FILE.json",
               "sEMG filters (auto: 20-450 Hz band-pass + mains notch at rates >= 1 kHz, none below)", "auto")
       .option("mains", "HZ", "the notch of the automatic preprocessing (50 or 60; 0 for none)", "50")
-      .option("validation-tail", "FRACTION", "without --val: the held-out tail of every labelled segment", "0.2");
+      .option("validation-tail", "FRACTION", "without --val: the held-out tail of every labelled segment (0: none, "
+              "the epoch is chosen on the training windows)", "0.2");
 }
 
 void apply_window_options(const Args& args, train::TrainConfig& c) {
@@ -229,7 +230,7 @@ void apply_window_options(const Args& args, train::TrainConfig& c) {
   c.preprocessing = train::preprocessing_setting(args.get("preprocessing"), "--preprocessing");
   c.mains_hz = args.get_double("mains");
   c.validation_tail = args.get_double("validation-tail");
-  if (!(c.validation_tail > 0 && c.validation_tail < 1)) throw UsageError("--validation-tail must lie in (0, 1)");
+  if (!(c.validation_tail >= 0 && c.validation_tail < 1)) throw UsageError("--validation-tail must lie in [0, 1)");
 }
 
 }  // namespace midhmi::cli

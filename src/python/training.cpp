@@ -136,9 +136,10 @@ const OptionTable<TrainConfig>& train_options() {
       {"validation_tail",
        [](C& c, py::handle v) {
          c.validation_tail = option_value<double>(v, "validation_tail");
-         if (!(c.validation_tail > 0 && c.validation_tail < 1)) throw ConfigError("validation_tail must lie in (0, 1)");
+         if (!(c.validation_tail >= 0 && c.validation_tail < 1)) throw ConfigError("validation_tail must lie in [0, 1)");
        },
-       [](const C& c) { return py::cast(c.validation_tail); }, "without validation recordings: the held-out tail of every labelled segment"},
+       [](const C& c) { return py::cast(c.validation_tail); },
+       "without validation recordings: the held-out tail of every labelled segment (0: none, selection on the training windows)"},
       {"no_force", [](C& c, py::handle v) { c.train_force = !option_value<bool>(v, "no_force"); },
        [](const C& c) { return py::cast(!c.train_force); }, "skip the MCF-Nets"},
       {"no_stationarity", [](C& c, py::handle v) { c.train_stationarity = !option_value<bool>(v, "no_stationarity"); },
