@@ -41,14 +41,16 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> input_statistics(const StationarityS
   const auto n = Eigen::Index(s.size());
   Eigen::VectorXd x(36);
   ColumnStreamSum sum(36, n);
+  SampleInputs in(s, true);
   for (std::size_t i = 0; i < s.size(); ++i) {
-    s.input(i, x);
+    in.input(i, x);
     sum.add(x);
   }
   const Eigen::VectorXd mean = sum.sums() / double(n);
   ColumnStreamSum square(36, n);
+  SampleInputs again(s, true);
   for (std::size_t i = 0; i < s.size(); ++i) {
-    s.input(i, x);
+    again.input(i, x);
     square.add((x - mean).array().square().matrix());
   }
   const Eigen::VectorXd sd = (square.sums().array() / double(n)).sqrt().max(1e-6).matrix();
@@ -121,10 +123,11 @@ double mlp_accuracy(StationarityMlpTrain<float>& net, const StationaritySamples&
   long right = 0;
   constexpr std::size_t kBatch = 1024;
   nn::Mat<float> x;
+  SampleInputs in(s, true);
   for (std::size_t b = 0; b < s.size(); b += kBatch) {
     const std::size_t e = std::min(s.size(), b + kBatch);
     x.resize(36, Eigen::Index(e - b));
-    for (std::size_t i = b; i < e; ++i) s.input(i, x.col(Eigen::Index(i - b)));
+    for (std::size_t i = b; i < e; ++i) in.input(i, x.col(Eigen::Index(i - b)));
     const auto logits = net.forward(x);
     for (Eigen::Index i = 0; i < logits.cols(); ++i) right += argmax(logits, i) == s.y[b + std::size_t(i)];
   }
@@ -150,6 +153,7 @@ NetworkReport train_mlp(StationarityMlpTrain<float>& net, const StationaritySamp
   rep.val_items = long(val.y.size());
   nn::Mat<float> x;
   std::vector<int> targets;
+  SampleInputs in(train, false);
   run_epochs("zupt", "CA", o.optimiser, opt, state, rep, progress, [&] {
     shuffle(order, rng);
     double loss_sum = 0;
@@ -160,7 +164,7 @@ NetworkReport train_mlp(StationarityMlpTrain<float>& net, const StationaritySamp
       x.resize(36, Eigen::Index(e - b));
       targets.clear();
       for (std::size_t i = b; i < e; ++i) {
-        train.input(std::size_t(order[i]), x.col(Eigen::Index(i - b)));
+        in.input(std::size_t(order[i]), x.col(Eigen::Index(i - b)));
         targets.push_back(train.y[std::size_t(order[i])]);
       }
       net.zero_grad();

@@ -33,7 +33,7 @@ std::vector<RecordingInput> inputs(const RecordingSet& s) {
 }
 
 // Appends a part's samples, their readings at the end of the store.
-void append_samples(StationaritySamples& out, Eigen::Index first_reading, StationaritySamples&& p) {
+void append_samples(StationaritySamples& out, Eigen::Index first_reading, const StationaritySamples& p) {
   for (const Eigen::Index k : p.newest) out.newest.push_back(first_reading + k);
   out.y.insert(out.y.end(), p.y.begin(), p.y.end());
   if (out.label_source.empty()) out.label_source = p.label_source;
@@ -47,41 +47,32 @@ StationaritySamples concat(const std::vector<StationaritySamples>& parts) {
   Eigen::Index at = 0;
   for (const auto& p : parts) {
     out.imu.middleCols(at, p.imu.cols()) = p.imu;
-    append_samples(out, at, StationaritySamples{{}, p.newest, p.y, p.label_source});
+    append_samples(out, at, p);
     at += p.imu.cols();
   }
   return out;
 }
 
-// Parts whose readings wait in a scratch file for their concatenation, so
-// that they are never held twice: the same samples as concat() of the parts.
+// Parts whose readings go to a scratch file as they come, one after
+// another, and stay there: the samples of concat() of the parts, read back
+// by SampleInputs (a pread of six readings a sample in training order).
 class SpilledParts {
  public:
-  explicit SpilledParts(const std::filesystem::path& dir) : file_(dir) {}
+  explicit SpilledParts(const std::filesystem::path& dir) {
+    out_.file = file_ = std::make_shared<ScratchFile>(dir);
+    out_.offset = file_->size();  // the parts' readings follow one another from here
+  }
   void add(StationaritySamples&& p) {
-    extents_.push_back({file_.append(p.imu.data(), std::size_t(p.imu.size())), p.imu.cols()});
-    append_samples(out_, readings_, std::move(p));
-    readings_ += extents_.back().cols;
+    const Eigen::Index readings = p.imu.cols();
+    file_->append(p.imu.data(), std::size_t(p.imu.size()));
+    append_samples(out_, out_.file_readings, p);
+    out_.file_readings += readings;
     p = StationaritySamples{};
   }
-  StationaritySamples concat() {
-    out_.imu.resize(6, readings_);
-    Eigen::Index at = 0;
-    for (const auto& e : extents_) {
-      file_.read(e.offset, out_.imu.col(at).data(), std::size_t(6 * e.cols));
-      at += e.cols;
-    }
-    return std::move(out_);
-  }
+  StationaritySamples concat() { return std::move(out_); }
 
  private:
-  struct Extent {
-    std::uint64_t offset;
-    Eigen::Index cols;
-  };
-  ScratchFile file_;
-  std::vector<Extent> extents_;
-  Eigen::Index readings_ = 0;
+  std::shared_ptr<ScratchFile> file_;
   StationaritySamples out_;
 };
 

@@ -24,6 +24,7 @@
 #include "midhmi/core/thread_pool.hpp"
 #include "midhmi/train/dataset.hpp"
 #include "midhmi/train/optimizer.hpp"
+#include "midhmi/train/session_rows.hpp"
 
 namespace midhmi::train {
 
@@ -115,20 +116,56 @@ void predict_mcf(McfNetTrain<float>& net, const std::vector<std::vector<WindowRe
 
 /// Samples for the stationarity MLP: the contract's 36 inputs and a label,
 /// kept as the hand-IMU readings they are cut from (6 numbers a reading
-/// instead of 36 a sample): sample i reads the readings newest[i],
-/// newest[i] - 1, ..., newest[i] - 5.
+/// instead of 36 a sample), in memory or in a scratch file (`midhmi train
+/// --scratch`): sample i reads the readings newest[i], newest[i] - 1, ...,
+/// newest[i] - 5. SampleInputs reads them.
 struct StationaritySamples {
-  Eigen::MatrixXd imu;               ///< 6 x readings: acc (m/s^2), gyro (rad/s), parts one after another
-  std::vector<Eigen::Index> newest;  ///< per sample: the column of imu of its newest reading
-  std::vector<int> y;                ///< 1 stationary, 0 moving
+  Eigen::MatrixXd imu;                      ///< 6 x readings: acc (m/s^2), gyro (rad/s), parts one after another
+  std::shared_ptr<const ScratchFile> file;  ///< or the readings there, 6 doubles each, from `offset`
+  std::uint64_t offset = 0;                 ///< bytes
+  Eigen::Index file_readings = 0;           ///< readings in the file
+  std::vector<Eigen::Index> newest;         ///< per sample: the column of its newest reading
+  std::vector<int> y;                       ///< 1 stationary, 0 moving
   std::string label_source;
 
   std::size_t size() const noexcept { return y.size(); }
-  /// Sample i's inputs, [a(k), w(k), a(k-1), w(k-1), ..., a(k-5), w(k-5)] (k = newest[i]).
+  Eigen::Index readings() const noexcept { return file ? file_readings : imu.cols(); }
+};
+
+/// The inputs of StationaritySamples' samples, [a(k), w(k), a(k-1), w(k-1),
+/// ..., a(k-5), w(k-5)] (k = newest[i]), from memory or from the scratch
+/// file: `sequential` reads a block of readings at a time (samples asked in
+/// order), otherwise the six readings each sample needs.
+class SampleInputs {
+ public:
+  static constexpr Eigen::Index kBlock = 1 << 14;  ///< readings per read in sequential order
+
+  SampleInputs(const StationaritySamples& s, bool sequential) : s_(s), sequential_(sequential) {}
+
   template <class Vector>
-  void input(std::size_t i, Vector&& x) const {
-    for (Eigen::Index j = 0; j < 6; ++j) x.template segment<6>(6 * j) = imu.col(newest[i] - j).template cast<typename std::decay_t<Vector>::Scalar>();
+  void input(std::size_t i, Vector&& x) {
+    using Scalar = typename std::decay_t<Vector>::Scalar;
+    const double* r = readings(s_.newest[i] - 5);  // readings k-5 .. k, 6 doubles each
+    for (Eigen::Index j = 0; j < 6; ++j)
+      x.template segment<6>(6 * j) = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(r + 6 * (5 - j)).template cast<Scalar>();
   }
+
+ private:
+  const double* readings(Eigen::Index first) {
+    if (!s_.file) return s_.imu.col(first).data();
+    if (first < lo_ || first + 6 > lo_ + block_.cols()) {
+      const Eigen::Index n = sequential_ ? std::min(kBlock, s_.readings() - first) : 6;
+      block_.resize(6, n);
+      s_.file->read(s_.offset + std::uint64_t(first) * 6 * sizeof(double), block_.data(), std::size_t(6 * n));
+      lo_ = first;
+    }
+    return block_.col(first - lo_).data();
+  }
+
+  const StationaritySamples& s_;
+  bool sequential_;
+  Eigen::MatrixXd block_;
+  Eigen::Index lo_ = 0;
 };
 
 /// From a recording's hand IMU, labelled by motion-capture speed, or by the
