@@ -4,6 +4,7 @@
 # default-models` (seed 101, two sessions a person, 10 s grasps), N people
 # training, one validating and one testing, one epoch of each network.
 #   scripts/train-memory.sh N [--scratch] [BUILD_DIR] [WORK_DIR]
+# TRAIN_OPTIONS adds options to the command (e.g. TRAIN_OPTIONS=--no-baselines).
 # Prints the peak resident set size (/usr/bin/time -v) and the wall time.
 # The simulation (about 58 MB a session) is kept in WORK_DIR for reruns.
 set -euo pipefail
@@ -35,5 +36,5 @@ fi
 /usr/bin/time -v "$midhmi" train --train "$(sessions $(seq -f %02g 1 "$n"))" --val "$(sessions "$(printf %02d $((n + 1)))")" \
   --test "$(sessions "$(printf %02d $((n + 2)))")" --out "$work/model.safetensors" \
   --fe-blocks 1 --lstm-hidden 32 --epochs 1 --force-epochs 1 --zupt-epochs 1 \
-  --augment-gain 0.3 --augment-electrode-shift 1 --seed 1 --threads 2 --quiet "${extra[@]}" 2>&1 |
+  --augment-gain 0.3 --augment-electrode-shift 1 --seed 1 --threads 2 --quiet "${extra[@]}" ${TRAIN_OPTIONS:-} 2>&1 |
   grep -E "Maximum resident|Elapsed \(wall|error"

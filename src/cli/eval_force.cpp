@@ -1,12 +1,15 @@
 // midhmi eval-force: MCF-Net emg_only against ridge regression on real MYO
-// recordings with a grip-force sensor, leaving one squeeze out within each
-// recording (docs/evaluation.md).
+// recordings with a grip-force sensor, by one of three protocols
+// (eval/force_evaluation.hpp, docs/evaluation.md).
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <map>
 
+#include <nlohmann/json.hpp>
+
 #include "args.hpp"
+#include "cli_util.hpp"
 #include "commands.hpp"
 #include "training_data.hpp"
 #include "midhmi/core/statistics.hpp"
@@ -16,20 +19,32 @@ namespace midhmi::cli {
 
 int run_eval_force(int argc, char** argv) {
   Args args("eval-force",
-            "Grasp force on real recordings (e.g. ../shared/data/myo-grip-force): within each recording, every squeeze in "
-            "turn is left out; MCF-Net emg_only trains on the others (--force-epochs, the window and sizes of the training "
-            "options) and runs over the left-out squeeze as one sequence; ridge regression on per-channel amplitude "
-            "features of the same windows beside it. R2 and RMSE of the window-mean force, per fold and their medians.");
+            "Grasp force on real recordings (e.g. ../shared/data/myo-grip-force). --protocol with-rest: every squeeze in turn "
+            "is left out with the rest around it (from the midpoint after the previous squeeze to the midpoint before the "
+            "next), MCF-Net emg_only trains on everything else; squeeze: the left-out squeeze's windows alone, trained on the "
+            "other squeezes; across: one recording of a person left out whole, trained on the person's others. MCF-Net runs "
+            "over the tested stretch as one sequence (--force-epochs, the window and sizes of the training options); ridge "
+            "regression on per-channel features of the same windows beside it. R2 and RMSE of the window-mean force, per "
+            "fold and their medians.");
   args.required("data", "DIR", "a folder of recording_*.csv (t, emg0..emg7 at 200 Hz, force_n or force_adc)")
-      .option("features", "GROUP", "ridge's per-channel features (RMS, MAV, WL, HTD, ...)", "RMS")
+      .option("protocol", "with-rest|squeeze|across", "how a fold is cut", "with-rest")
+      .option("features", "GROUPS", "ridge's per-channel features, comma-separated (RMS, MAV, WL, HTD, ...)", "RMS,WL")
+      .flag("linear-features", "ridge on the features themselves, not on log(1 + feature)")
       .option("ridge-alpha", "A", "ridge's regularisation on z-scored features", "1")
       .option("on-fraction", "F", "a squeeze: force above this fraction of the recording's maximum", "0.1")
+      .option("json", "FILE.json", "{\"protocol\", \"folds\", \"median_r2\": {\"mcf\", \"ridge\"}, ...} and every fold")
       .flag("per-fold", "also print every fold (recording,squeeze,windows,R2 MCF-Net,RMSE MCF-Net,R2 ridge,RMSE ridge,unit)");
   add_training_options(args);
   if (!args.parse(argc, argv, std::cout)) return 0;
   eval::ForceSetup s;
   s.config = training_config(args);
+  try {
+    s.protocol = eval::protocol_from_name(args.get("protocol"));
+  } catch (const ConfigError& e) {
+    throw UsageError(std::string("--protocol: ") + e.what());
+  }
   s.features = args.get("features");
+  s.log_features = !args.has("linear-features");
   s.ridge_alpha = args.get_double("ridge-alpha");
   eval::SqueezeOptions so;
   so.on_fraction = args.get_double("on-fraction");
@@ -40,6 +55,8 @@ int run_eval_force(int argc, char** argv) {
     std::fprintf(stderr, "midhmi eval-force: %s squeeze %d: R2 MCF-Net %.3f, ridge %.3f\n", f.recording.c_str(), f.squeeze,
                  f.r2_net, f.r2_ridge);
   });
+  if (folds.empty()) throw InputError(args.get("data") + ": no fold to score by protocol " + args.get("protocol") +
+                                      (s.protocol == eval::ForceProtocol::across ? " (no person with two recordings)" : ""));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::map<std::string, std::vector<const eval::ForceFold*>> by;
   std::vector<std::string> order;
@@ -48,7 +65,7 @@ int run_eval_force(int argc, char** argv) {
     by[f.recording].push_back(&f);
   }
   auto med = [](std::vector<double> v) { return median(v); };
-  std::cout << "| recording | squeezes | R2 MCF-Net (median) | R2 ridge (median) | RMSE MCF-Net (median) | RMSE ridge (median) | unit |\n"
+  std::cout << "Protocol " << eval::protocol_name(s.protocol) << ".\n\n| recording | folds | R2 MCF-Net (median) | R2 ridge (median) | RMSE MCF-Net (median) | RMSE ridge (median) | unit |\n"
                "|---|---:|---:|---:|---:|---:|---|\n";
   std::vector<double> all_net, all_ridge;
   for (const auto& name : order) {
@@ -76,6 +93,21 @@ int run_eval_force(int argc, char** argv) {
     for (const auto& f : folds)
       std::cout << f.recording << "," << f.squeeze << "," << f.windows << "," << f.r2_net << "," << f.rmse_net << "," << f.r2_ridge
                 << "," << f.rmse_ridge << "," << f.unit << "\n";
+  }
+  if (auto path = args.get_optional("json")) {
+    nlohmann::json per_fold = nlohmann::json::array();
+    for (const auto& f : folds)
+      per_fold.push_back({{"recording", f.recording}, {"squeeze", f.squeeze}, {"windows", f.windows}, {"unit", f.unit},
+                          {"r2", {{"mcf", f.r2_net}, {"ridge", f.r2_ridge}}}, {"rmse", {{"mcf", f.rmse_net}, {"ridge", f.rmse_ridge}}}});
+    const nlohmann::json j = {{"protocol", std::string(eval::protocol_name(s.protocol))},
+                              {"folds", folds.size()},
+                              {"median_r2", {{"mcf", med(all_net)}, {"ridge", med(all_ridge)}}},
+                              {"mcf_above_ridge", net_wins},
+                              {"per_fold", per_fold},
+                              {"seconds", seconds}};
+    OutputFile f(*path);
+    f.stream() << j.dump(1) << "\n";
+    f.commit();
   }
   std::cerr << "midhmi eval-force: " << folds.size() << " folds in " << int(seconds) << " s\n";
   return 0;

@@ -1,6 +1,7 @@
 #include "midhmi/eval/force_evaluation.hpp"
 
 #include <algorithm>
+#include <filesystem>
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/natural_order.hpp"
@@ -13,17 +14,20 @@
 namespace midhmi::eval {
 namespace {
 
+using Interval = std::pair<double, double>;
+
 const std::vector<std::string> kNames = {"rest", "grasp"};
 
-// The recording labelled "grasp" over the given squeezes and unlabelled
+// The recording labelled "grasp" over the given intervals and unlabelled
 // elsewhere: the force network reads its gesture's windows only.
-io::Recording labelled(const GripRecording& g, const std::vector<int>& grasps) {
+io::Recording labelled(const GripRecording& g, const std::vector<Interval>& grasp) {
   io::Recording r = g.recording;
   io::LabelStream l;
   l.names = kNames;
-  for (const int i : grasps) {
-    l.t_start.push_back(g.squeezes[std::size_t(i)].first);
-    l.t_end.push_back(g.squeezes[std::size_t(i)].second);
+  for (const auto& [start, end] : grasp) {
+    if (!(end > start)) continue;
+    l.t_start.push_back(start);
+    l.t_end.push_back(end);
     l.gesture.push_back(1);
   }
   r.labels = l;
@@ -39,7 +43,109 @@ double rmse_of(const std::vector<double>& y, const std::vector<double>& p) {
                       Eigen::Map<const Eigen::VectorXd>(p.data(), Eigen::Index(p.size())));
 }
 
+// A recording from its first sample to one sample past its last.
+Interval whole(const GripRecording& g) {
+  const io::EmgStream& e = *g.recording.emg;
+  return {e.t.front(), e.t.back() + 1.0 / e.rate_hz};
+}
+
+// Ridge's features: the comma-separated groups, in order.
+signal::FeatureExtractor ridge_features(const std::string& groups) {
+  std::vector<signal::Feature> f;
+  std::size_t at = 0;
+  while (at <= groups.size()) {
+    const std::size_t comma = std::min(groups.find(',', at), groups.size());
+    const auto g = signal::feature_group(groups.substr(at, comma - at));
+    f.insert(f.end(), g.begin(), g.end());
+    at = comma + 1;
+  }
+  return signal::FeatureExtractor(f, signal::FeatureThresholds(1.0, 1.0));
+}
+
 }  // namespace
+
+std::string_view protocol_name(ForceProtocol p) noexcept {
+  switch (p) {
+    case ForceProtocol::squeeze: return "squeeze";
+    case ForceProtocol::with_rest: return "with-rest";
+    case ForceProtocol::across: return "across";
+  }
+  return "?";
+}
+
+ForceProtocol protocol_from_name(std::string_view name) {
+  for (const auto p : {ForceProtocol::squeeze, ForceProtocol::with_rest, ForceProtocol::across})
+    if (protocol_name(p) == name) return p;
+  throw ConfigError("unknown force protocol '" + std::string(name) + "' (known: squeeze, with-rest, across)");
+}
+
+std::vector<ForceFoldPlan> plan_force_folds(const std::vector<GripRecording>& recordings, ForceProtocol p, double guard_s) {
+  std::vector<ForceFoldPlan> out;
+  if (p == ForceProtocol::across) {
+    std::vector<std::string> people;
+    for (const auto& g : recordings)
+      if (std::find(people.begin(), people.end(), person_of(g.name)) == people.end()) people.push_back(person_of(g.name));
+    for (const auto& person : people) {
+      std::vector<const GripRecording*> mine;
+      for (const auto& g : recordings)
+        if (person_of(g.name) == person) mine.push_back(&g);
+      if (mine.size() < 2) continue;
+      for (std::size_t k = 0; k < mine.size(); ++k) {
+        ForceFoldPlan f;
+        for (std::size_t i = 0; i < mine.size(); ++i) {
+          if (i == k) continue;
+          if (mine[i]->unit != mine[k]->unit)
+            throw InputError(mine[i]->name + " gives force in " + mine[i]->unit + ", " + mine[k]->name + " in " + mine[k]->unit +
+                             ": one person's recordings must share a unit to train on one and test on the other");
+          f.train.push_back({mine[i], {whole(*mine[i])}});
+        }
+        f.test = mine[k];
+        f.tested = whole(*mine[k]);
+        f.seed = k;
+        out.push_back(std::move(f));
+      }
+    }
+    return out;
+  }
+  for (const auto& g : recordings) {
+    const auto& sq = g.squeezes;
+    const int n = int(sq.size());
+    const Interval all = whole(g);
+    for (int k = 0; k < n; ++k) {
+      ForceFoldPlan f;
+      f.test = &g;
+      f.squeeze = k + 1;
+      f.seed = std::uint64_t(k);
+      if (p == ForceProtocol::squeeze) {
+        std::vector<Interval> others;
+        for (int i = 0; i < n; ++i)
+          if (i != k) others.push_back(sq[std::size_t(i)]);
+        f.train.push_back({&g, others});
+        f.tested = sq[std::size_t(k)];
+      } else {
+        // From the midpoint after the previous squeeze to the midpoint before the
+        // next; the training keeps half a window away on both sides, so that no
+        // training window reads a tested sample (windows are labelled at their centre).
+        const double a = k == 0 ? all.first : 0.5 * (sq[std::size_t(k - 1)].second + sq[std::size_t(k)].first);
+        const double b = k == n - 1 ? all.second : 0.5 * (sq[std::size_t(k)].second + sq[std::size_t(k + 1)].first);
+        f.train.push_back({&g, {{all.first, a - guard_s}, {b + guard_s, all.second}}});
+        f.tested = {a, b};
+      }
+      out.push_back(std::move(f));
+    }
+  }
+  return out;
+}
+
+std::string person_of(const std::string& recording_name) {
+  std::string s = std::filesystem::path(recording_name).stem().string();
+  if (s.rfind("recording_", 0) == 0) s = s.substr(10);
+  const std::size_t u = s.rfind('_');
+  if (u != std::string::npos && u + 1 < s.size() &&
+      std::all_of(s.begin() + std::ptrdiff_t(u + 1), s.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    s = s.substr(0, u);
+  return s;
+}
 
 std::vector<std::pair<double, double>> squeezes_of(const io::ForceStream& f, const SqueezeOptions& o) {
   std::vector<std::pair<double, double>> runs;
@@ -91,79 +197,79 @@ std::vector<ForceFold> run_force_evaluation(const std::vector<GripRecording>& re
                                             const std::function<void(const ForceFold&)>& progress) {
   std::vector<ForceFold> out;
   ThreadPool pool(std::max(1, s.config.threads));
-  const signal::FeatureExtractor fx(s.features, signal::FeatureThresholds(1.0, 1.0));
-  for (const auto& g : recordings) {
-    for (int k = 0; k < int(g.squeezes.size()); ++k) {
-      std::vector<int> others;
-      for (int i = 0; i < int(g.squeezes.size()); ++i)
-        if (i != k) others.push_back(i);
-      train::TrainData data;
-      data.train.recordings = {labelled(g, others)};
-      data.train.sources = {g.name};
-      data.test.recordings = {labelled(g, {k})};
-      data.test.sources = {g.name + " squeeze " + std::to_string(k + 1)};
-      train::TrainConfig c = s.config;
-      c.fusion = models::AdfFusion::emg_only;
-      c.force_fusion = models::McfFusion::emg_only;
-      c.validation_tail = 0;  // every window of the other squeezes trains; selection on them
-      const train::Dataset d = train::build_training_dataset(data, c, true);
-
-      models::McfConfig mc;
-      mc.gesture = "grasp";
-      mc.emg_channels = d.channels;
-      mc.kernel = c.kernel;
-      mc.fe_blocks = c.fe_blocks;
-      mc.attention = c.attention;
-      mc.temporal_kernel = c.temporal_kernel;
-      mc.lstm_hidden = c.lstm_hidden;
-      mc.fusion = models::McfFusion::emg_only;
-      Rng seeds(mix_seed(c.seed, std::uint64_t(k)));
-      train::McfNetTrain<float> net(mc, seeds.next());
-      train::train_mcf(net, d, 1, c.mcf, pool, seeds.next());
-
-      // The left-out squeeze as one sequence, from a zero state.
-      const auto test = train::all_windows(d.test);
-      if (test.size() < 2) continue;
-      std::vector<double> est, tgt;
-      train::predict_mcf(net, {test}, d.samples, est, tgt);
-
-      // Ridge on the same windows: the other squeezes' grasp windows.
-      std::vector<train::WindowRef> grasp;
-      for (const auto& w : train::all_windows(d.train))
-        if (w.session->windows[w.window].gesture == 1) grasp.push_back(w);
-      auto rows = [&](const std::vector<train::WindowRef>& ws, Eigen::MatrixXd& x, Eigen::VectorXd& y) {
-        x.resize(Eigen::Index(ws.size()), fx.size(d.channels));
-        y.resize(Eigen::Index(ws.size()));
-        io::Rows<float> session_rows;
-        for (std::size_t i = 0; i < ws.size(); ++i) {
-          const signal::Window& w = ws[i].session->windows[ws[i].window];
-          train::session_rows(*ws[i].session, w.first, std::size_t(d.samples.length), session_rows);
-          const auto block = session_rows.leftCols(d.channels).transpose();
-          x.row(Eigen::Index(i)) = fx.extract(block.cast<double>()).transpose();
-          y[Eigen::Index(i)] = w.force;
-        }
-      };
-      Eigen::MatrixXd xtr, xte;
-      Eigen::VectorXd ytr, yte;
-      rows(grasp, xtr, ytr);
-      rows(test, xte, yte);
-      signal::RidgeRegression ridge(s.ridge_alpha);
-      ridge.fit(xtr, ytr);
-      const Eigen::VectorXd p = ridge.predict_rows(xte);
-      const std::vector<double> ridge_est(p.data(), p.data() + p.size());
-
-      ForceFold f;
-      f.recording = g.name;
-      f.unit = g.unit;
-      f.squeeze = k + 1;
-      f.windows = tgt.size();
-      f.r2_net = r2_of(tgt, est);
-      f.rmse_net = rmse_of(tgt, est);
-      f.r2_ridge = r2_of(tgt, ridge_est);
-      f.rmse_ridge = rmse_of(tgt, ridge_est);
-      if (progress) progress(f);
-      out.push_back(f);
+  const signal::FeatureExtractor fx = ridge_features(s.features);
+  const double guard_s = 0.5 * s.config.timing.length_s;
+  for (const ForceFoldPlan& plan : plan_force_folds(recordings, s.protocol, guard_s)) {
+    const GripRecording& g = *plan.test;
+    train::TrainData data;
+    for (const auto& [r, intervals] : plan.train) {
+      data.train.recordings.push_back(labelled(*r, intervals));
+      data.train.sources.push_back(r->name);
     }
+    data.test.recordings = {labelled(g, {plan.tested})};
+    data.test.sources = {g.name + (plan.squeeze ? " squeeze " + std::to_string(plan.squeeze) : std::string())};
+    train::TrainConfig c = s.config;
+    c.fusion = models::AdfFusion::emg_only;
+    c.force_fusion = models::McfFusion::emg_only;
+    c.validation_tail = 0;  // every training window trains; selection on them
+    const train::Dataset d = train::build_training_dataset(data, c, true);
+
+    models::McfConfig mc;
+    mc.gesture = "grasp";
+    mc.emg_channels = d.channels;
+    mc.kernel = c.kernel;
+    mc.fe_blocks = c.fe_blocks;
+    mc.attention = c.attention;
+    mc.temporal_kernel = c.temporal_kernel;
+    mc.lstm_hidden = c.lstm_hidden;
+    mc.fusion = models::McfFusion::emg_only;
+    Rng seeds(mix_seed(c.seed, plan.seed));
+    train::McfNetTrain<float> net(mc, seeds.next());
+    train::train_mcf(net, d, 1, c.mcf, pool, seeds.next());
+
+    // The tested stretch as one sequence, from a zero state.
+    const auto test = train::all_windows(d.test);
+    if (test.size() < 2) continue;
+    std::vector<double> est, tgt;
+    train::predict_mcf(net, {test}, d.samples, est, tgt);
+
+    // Ridge on the same windows: the training windows (all labelled grasp).
+    std::vector<train::WindowRef> fit;
+    for (const auto& w : train::all_windows(d.train))
+      if (w.session->windows[w.window].gesture == 1) fit.push_back(w);
+    auto rows = [&](const std::vector<train::WindowRef>& ws, Eigen::MatrixXd& x, Eigen::VectorXd& y) {
+      x.resize(Eigen::Index(ws.size()), fx.size(d.channels));
+      y.resize(Eigen::Index(ws.size()));
+      io::Rows<float> session_rows;
+      for (std::size_t i = 0; i < ws.size(); ++i) {
+        const signal::Window& w = ws[i].session->windows[ws[i].window];
+        train::session_rows(*ws[i].session, w.first, std::size_t(d.samples.length), session_rows);
+        const auto block = session_rows.leftCols(d.channels).transpose();
+        x.row(Eigen::Index(i)) = fx.extract(block.cast<double>()).transpose();
+        y[Eigen::Index(i)] = w.force;
+      }
+      if (s.log_features) x = x.array().log1p().matrix();
+    };
+    Eigen::MatrixXd xtr, xte;
+    Eigen::VectorXd ytr, yte;
+    rows(fit, xtr, ytr);
+    rows(test, xte, yte);
+    signal::RidgeRegression ridge(s.ridge_alpha);
+    ridge.fit(xtr, ytr);
+    const Eigen::VectorXd p = ridge.predict_rows(xte);
+    const std::vector<double> ridge_est(p.data(), p.data() + p.size());
+
+    ForceFold f;
+    f.recording = g.name;
+    f.unit = g.unit;
+    f.squeeze = plan.squeeze;
+    f.windows = tgt.size();
+    f.r2_net = r2_of(tgt, est);
+    f.rmse_net = rmse_of(tgt, est);
+    f.r2_ridge = r2_of(tgt, ridge_est);
+    f.rmse_ridge = rmse_of(tgt, ridge_est);
+    if (progress) progress(f);
+    out.push_back(f);
   }
   return out;
 }

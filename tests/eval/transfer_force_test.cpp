@@ -38,6 +38,70 @@ TEST(Transfer, TheFirstCycleIsTheFirstRepetitionsAndTheirSamples) {
   EXPECT_THROW(first_repetitions(r, 6), InputError);
 }
 
+// A 20 s recording at 10 Hz with squeezes at 2-4, 8-10 and 14-16 s.
+GripRecording three_squeezes(const std::string& name, const std::string& unit = "N") {
+  GripRecording g;
+  g.name = name;
+  g.unit = unit;
+  io::EmgStream e;
+  e.rate_hz = 10;
+  for (int k = 0; k < 200; ++k) e.t.push_back(0.1 * k);
+  e.data = io::Rows<float>::Zero(200, 2);
+  g.recording.emg = e;
+  g.squeezes = {{2, 4}, {8, 10}, {14, 16}};
+  return g;
+}
+
+TEST(Force, WithRestEachFoldTestsASqueezeAndTheRestAroundItAndTrainsOnTheRest) {
+  const std::vector<GripRecording> r = {three_squeezes("recording_v2.csv")};
+  const auto folds = plan_force_folds(r, ForceProtocol::with_rest, 0.5);
+  ASSERT_EQ(folds.size(), 3u);
+  // Midpoints 6 and 12 s; the first and last reach the ends (0 and 20 s, one sample past the last).
+  EXPECT_EQ(folds[0].tested, std::make_pair(0.0, 6.0));
+  EXPECT_EQ(folds[1].tested, std::make_pair(6.0, 12.0));
+  EXPECT_DOUBLE_EQ(folds[2].tested.first, 12.0);
+  EXPECT_NEAR(folds[2].tested.second, 20.0, 1e-9);
+  // Trained on everything else, half a window away from the tested stretch.
+  ASSERT_EQ(folds[1].train.size(), 1u);
+  const auto& t = folds[1].train[0].second;
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0], std::make_pair(0.0, 5.5));
+  EXPECT_DOUBLE_EQ(t[1].first, 12.5);
+  EXPECT_NEAR(t[1].second, 20.0, 1e-9);
+  EXPECT_EQ(folds[0].train[0].second[0].second, -0.5);  // nothing before the first fold's stretch
+  EXPECT_EQ(folds[2].squeeze, 3);
+  EXPECT_EQ(folds[2].seed, 2u);
+}
+
+TEST(Force, BySqueezeEachFoldTestsOneSqueezeAndTrainsOnTheOthers) {
+  const std::vector<GripRecording> r = {three_squeezes("recording_v2.csv")};
+  const auto folds = plan_force_folds(r, ForceProtocol::squeeze, 0.5);
+  ASSERT_EQ(folds.size(), 3u);
+  EXPECT_EQ(folds[1].tested, std::make_pair(8.0, 10.0));
+  EXPECT_EQ(folds[1].train[0].second, (std::vector<std::pair<double, double>>{{2, 4}, {14, 16}}));
+}
+
+TEST(Force, AcrossRecordingsPairsThoseOfOnePerson) {
+  EXPECT_EQ(person_of("recording_v11_2.csv"), "v11");
+  EXPECT_EQ(person_of("recording_v11.csv"), "v11");
+  EXPECT_EQ(person_of("recording_v3_2.csv"), "v3");
+  EXPECT_EQ(person_of("recording_v10.csv"), "v10");
+  const std::vector<GripRecording> r = {three_squeezes("recording_v10.csv"), three_squeezes("recording_v11.csv", "ADC"),
+                                        three_squeezes("recording_v11_2.csv", "ADC")};
+  const auto folds = plan_force_folds(r, ForceProtocol::across, 0.5);
+  ASSERT_EQ(folds.size(), 2u);  // v10 has no partner
+  EXPECT_EQ(folds[0].test, &r[1]);
+  ASSERT_EQ(folds[0].train.size(), 1u);
+  EXPECT_EQ(folds[0].train[0].first, &r[2]);
+  EXPECT_EQ(folds[1].test, &r[2]);
+  EXPECT_EQ(folds[1].squeeze, 0);
+  EXPECT_DOUBLE_EQ(folds[1].tested.first, 0.0);
+  const std::vector<GripRecording> mixed = {three_squeezes("recording_v11.csv", "N"), three_squeezes("recording_v11_2.csv", "ADC")};
+  EXPECT_THROW(plan_force_folds(mixed, ForceProtocol::across, 0.5), InputError);
+  EXPECT_EQ(protocol_from_name("with-rest"), ForceProtocol::with_rest);
+  EXPECT_THROW(protocol_from_name("rest"), ConfigError);
+}
+
 TEST(Force, SqueezesAreTheMergedRunsAboveTheThreshold) {
   io::ForceStream f;
   f.rate_hz = 10;
