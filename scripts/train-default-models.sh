@@ -27,10 +27,12 @@ sessions() {  # the two sessions of each person, comma-separated
   for s in "$@"; do list+="${list:+,}$data/midhmi/S${s}_session1.h5,$data/midhmi/S${s}_session2.h5"; done
   echo "$list"
 }
+# --baseline-windows 0: the shipped metrics fit LDA and the random forest on
+# all 297 600 training windows (the baselines are in the metrics only).
 "$midhmi" train --train $(sessions $(seq -f %02g 1 60)) --val $(sessions 61 62 63 64) \
   --test $(sessions 65) --out "$out/default-midhmi.safetensors" --metrics "$out/default-midhmi.metrics.json" \
   --fe-blocks 1 --lstm-hidden 32 --epochs 6 --force-epochs 8 --zupt-epochs 10 \
-  --augment-gain 0.3 --augment-electrode-shift 1 --seed 1 --threads 2
+  --augment-gain 0.3 --augment-electrode-shift 1 --seed 1 --threads 2 --baseline-windows 0
 
 # 8-channel MYO profile (200 Hz): the same protocol, the paper's network
 # sizes, and the MYO's customary longer windows (260 ms every 50 ms): 75 ms

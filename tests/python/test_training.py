@@ -57,7 +57,7 @@ def test_a_callback_s_exception_ends_the_training(myo_sessions):
 
 def test_options_are_the_command_line_s(myo_sessions):
     assert midhmi.TRAIN_OPTIONS["epochs"] == 50 and midhmi.TRAIN_OPTIONS["preprocessing"] == "auto"
-    assert midhmi.TRAIN_OPTIONS["baseline_windows"] == 100000 and midhmi.TRAIN_OPTIONS["no_baselines"] is False
+    assert midhmi.TRAIN_OPTIONS["baseline_windows"] == 50000 and midhmi.TRAIN_OPTIONS["no_baselines"] is False
     with pytest.raises(midhmi.ConfigError, match="^train: unknown option 'epoch' \\(known: fusion, no_attention, "):
         midhmi.train(train=myo_sessions[:2], epoch=3)
     with pytest.raises(midhmi.ConfigError, match="^train: kernel must be odd and positive$"):

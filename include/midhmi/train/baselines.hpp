@@ -21,14 +21,17 @@ struct BaselineOptions {
   /// units) and their square: about the quantisation step or the noise.
   signal::FeatureThresholds thresholds{1.0, 1.0};
   /// At most this many training windows, spread evenly over the split
-  /// (spread_windows); 0: all. A forest fitted on a million windows costs a
-  /// quarter of an hour and their feature rows gigabytes, and tells no
-  /// more than a tenth of them.
+  /// (spread_windows); 0: all.
   std::size_t max_train_windows = 0;
 };
 
-/// The baselines beside a trained model (`midhmi train`): at most this many training windows.
-inline constexpr std::size_t kBaselineWindowsBesideTraining = 100000;
+/// The baselines beside a trained model (`midhmi train`): at most this
+/// many training windows, so that they cost the same whatever the number
+/// of people: at 64 channels 100 MB of feature rows and two minutes of a
+/// forest (on the 297 600 windows of sixty people a forest took 16 minutes
+/// and its rows 600 MB), about ten people's worth, a reference that tells
+/// the classical methods' accuracy as well as all of them would.
+inline constexpr std::size_t kBaselineWindowsBesideTraining = 50000;
 
 /// At most `max` of `windows` (all of them for max 0 or fewer windows):
 /// window floor(i n / max) for i < max, so each recording and class keeps its share.
