@@ -49,6 +49,14 @@ const OptionTable<TrainConfig>& train_options() {
                      },
                      [=](const C& c) { return py::cast(of_c(c).epochs); }, doc};
   };
+  auto augment = [](const char* name, double train::AugmentOptions::*member, const char* doc) {
+    return Option<C>{name,
+                     [=](C& c, py::handle v) {
+                       c.adf.augment.*member = v.is_none() ? 0.0 : option_value<double>(v, name);
+                       c.adf.augment.validate();
+                     },
+                     [=](const C& c) { return py::cast(c.adf.augment.*member); }, doc};
+  };
   static const OptionTable<C> table = {
       {"fusion",
        [](C& c, py::handle v) {
@@ -144,6 +152,28 @@ const OptionTable<TrainConfig>& train_options() {
        [](const C& c) { return py::cast(!c.train_force); }, "skip the MCF-Nets"},
       {"no_stationarity", [](C& c, py::handle v) { c.train_stationarity = !option_value<bool>(v, "no_stationarity"); },
        [](const C& c) { return py::cast(!c.train_stationarity); }, "skip the stationarity MLP"},
+      augment("augment_gain", &train::AugmentOptions::gain_sd, "augmentation: each channel's gain exp(N(0, SD)) per window (0: off)"),
+      augment("augment_noise_snr", &train::AugmentOptions::noise_snr_db,
+              "augmentation: white noise at this SNR (dB) per channel and window (0 or None: off)"),
+      augment("augment_shift", &train::AugmentOptions::shift_s, "augmentation: windows shifted by up to +-this many seconds (0: off)"),
+      augment("augment_electrode_shift", &train::AugmentOptions::electrode_shift,
+              "augmentation: the armband turned by up to +-this many electrodes around the arm (0: off)"),
+      augment("augment_gain_field", &train::AugmentOptions::gain_field_sd,
+              "augmentation: a gain that varies smoothly around the arm, of this sd (0: off)"),
+      {"norm_percentiles",
+       [](C& c, py::handle v) {
+         const auto p = option_value<std::pair<double, double>>(v, "norm_percentiles");
+         if (!(p.first >= 0 && p.first < p.second && p.second <= 100))
+           throw ConfigError("norm_percentiles: need 0 <= LO < HI <= 100 (percent), got (" + std::to_string(p.first) + ", " +
+                             std::to_string(p.second) + ")");
+         c.norm_low_quantile = p.first / 100.0;
+         c.norm_high_quantile = p.second / 100.0;
+       },
+       [](const C& c) { return py::cast(std::make_pair(100.0 * c.norm_low_quantile, 100.0 * c.norm_high_quantile)); },
+       "(LO, HI) in percent: norm.emg_min / emg_max at these percentiles of each channel's training sEMG ((0, 100): min and max)"},
+      {"normalise_per_recording", [](C& c, py::handle v) { c.per_recording_range = option_value<bool>(v, "normalise_per_recording"); },
+       [](const C& c) { return py::cast(c.per_recording_range); },
+       "map each training recording's own range onto the split's (training on many people)"},
       {"no_baselines", [](C& c, py::handle v) { c.baselines = !option_value<bool>(v, "no_baselines"); },
        [](const C& c) { return py::cast(!c.baselines); }, "skip LDA and the random forest on the same windows (in the metrics)"},
       {"baseline_windows",

@@ -130,3 +130,22 @@ def test_a_scratch_directory_gives_the_same_file(myo_sessions, tmp_path):
     assert list((tmp_path / "scratch").iterdir()) == []
     with pytest.raises(midhmi.ConfigError, match="scratch: .* is not a directory"):
         midhmi.train(train=s[:3], scratch=str(tmp_path / "nowhere"), **SMALL)
+
+
+def test_augmentation_and_normalisation_are_the_command_line_s(myo_sessions, tmp_path):
+    s = myo_sessions
+    run_cli("train", "--train", ",".join(s[:3]), "--val", s[3], "--out", tmp_path / "cli.safetensors", "--epochs", 1,
+            "--force-epochs", 1, "--zupt-epochs", 1, "--hidden", 16, "--lstm-hidden", 16, "--seed", 4, "--threads", 2, "--quiet",
+            "--augment-gain", 0.3, "--augment-noise-snr", 20, "--augment-shift", 0.02, "--norm-percentiles", "0.5,99.5",
+            "--normalise-per-recording")
+    m = midhmi.train(train=s[:3], validation=[s[3]], epochs=1, force_epochs=1, zupt_epochs=1, hidden=16, lstm_hidden=16, seed=4,
+                     threads=2, augment_gain=0.3, augment_noise_snr=20, augment_shift=0.02, norm_percentiles=(0.5, 99.5),
+                     normalise_per_recording=True)
+    assert m.to_bytes() == (tmp_path / "cli.safetensors").read_bytes()
+    assert m.metadata["normalisation"]["emg"] == "percentiles"
+    o = midhmi.TRAIN_OPTIONS
+    assert o["norm_percentiles"] == (0.0, 100.0) and o["augment_gain"] == 0.0 and o["normalise_per_recording"] is False
+    with pytest.raises(midhmi.ConfigError, match="norm_percentiles: need 0 <= LO < HI <= 100"):
+        midhmi.train(train=s[:2], norm_percentiles=(50, 10))
+    with pytest.raises(midhmi.ConfigError, match="augmentation: the gain's sd must lie in \\[0, 2\\]"):
+        midhmi.train(train=s[:2], augment_gain=-1)
