@@ -188,6 +188,14 @@ TEST_F(TrainCli, DataThatCannotTrainIsRefusedByName) {
   r = test::run_cli("train --train " + session(1) + " --epochs 0 --out " + path("x.safetensors").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--epochs must be at least 1"), std::string::npos) << r.err;
+
+  r = test::run_cli("train --train " + session(1) + " --baseline-windows -5 --out " + path("x.safetensors").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--baseline-windows: a count of windows (0: all), got -5"), std::string::npos) << r.err;
+
+  r = test::run_cli("train --train " + session(1) + " --validation-tail 1 --out " + path("x.safetensors").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--validation-tail must lie in [0, 1)"), std::string::npos) << r.err;
 }
 
 TEST_F(TrainCli, AdaptingAParentRefusesAnotherArchitectureAndReportsTheBaselines) {
