@@ -1,6 +1,7 @@
 #include "training_data.hpp"
 
 #include <algorithm>
+#include <set>
 #include <thread>
 
 #include "cli_util.hpp"
@@ -9,6 +10,7 @@
 #include "midhmi/core/number_format.hpp"
 #include "midhmi/io/recording_check.hpp"
 #include "midhmi/io/recording_file.hpp"
+#include "midhmi/train/parent_adaptation.hpp"
 
 namespace midhmi::cli {
 namespace {
@@ -40,31 +42,6 @@ std::pair<double, double> parse_percentiles(const std::string& text) {
   }
   if (!(lo >= 0 && lo < hi && hi <= 100)) throw UsageError("--norm-percentiles: need 0 <= LO < HI <= 100 (got " + text + ")");
   return {lo / 100.0, hi / 100.0};
-}
-
-// With --init, the architecture, preprocessing and window are the parent's:
-// an option that asks for others is refused by name.
-void refuse_conflicts(const Args& args, const train::TrainConfig& asked, const train::TrainConfig& parent, const std::string& file) {
-  auto refuse = [&](const std::string& option, const std::string& given, const std::string& theirs) {
-    if (given != theirs)
-      throw UsageError("--" + option + " " + given + " conflicts with " + file + ": the parent model has " + theirs +
-                       " (the architecture, preprocessing and window come from the parent)");
-  };
-  auto num = [](double x) { return format_number(x); };
-  if (args.has("fusion")) refuse("fusion", models::to_string(asked.fusion), models::to_string(parent.fusion));
-  if (args.has("no-attention") && parent.attention) refuse("no-attention", "(no attention)", "attention");
-  if (args.has("force-fusion") && parent.force_fusion)
-    refuse("force-fusion", models::to_string(asked.mcf_fusion()), models::to_string(*parent.force_fusion));
-  if (args.has("kernel")) refuse("kernel", std::to_string(asked.kernel), std::to_string(parent.kernel));
-  if (args.has("fe-blocks")) refuse("fe-blocks", std::to_string(asked.fe_blocks), std::to_string(parent.fe_blocks));
-  if (args.has("hidden")) refuse("hidden", std::to_string(asked.hidden), std::to_string(parent.hidden));
-  if (args.has("lstm-hidden") && parent.force_fusion)
-    refuse("lstm-hidden", std::to_string(asked.lstm_hidden), std::to_string(parent.lstm_hidden));
-  if (args.has("window")) refuse("window", num(asked.timing.length_s), num(parent.timing.length_s));
-  if (args.has("step")) refuse("step", num(asked.timing.step_s), num(parent.timing.step_s));
-  if (args.has("wrist")) refuse("wrist", std::string(to_string(asked.wrist)), std::string(to_string(parent.wrist)));
-  for (const char* o : {"preprocessing", "mains"})
-    if (args.has(o)) throw UsageError(std::string("--") + o + " conflicts with " + file + ": the preprocessing comes from the parent model");
 }
 
 }  // namespace
@@ -190,18 +167,23 @@ void add_adaptation_options(Args& args) {
 }
 
 void apply_parent(const Args& args, train::TrainConfig& c, train::ParentModel parent, const std::string& what) {
-  const train::TrainConfig inherited = train::inherit_from_parent(c, parent);
-  refuse_conflicts(args, c, inherited, what);
-  if (!args.has("norm-percentiles")) {
-    // The parent's recorded method, unless another is asked for.
-    c.norm_low_quantile = inherited.norm_low_quantile;
-    c.norm_high_quantile = inherited.norm_high_quantile;
+  train::AdaptationRequest r;
+  try {
+    r.tensors = train::adaptation_tensors(args.get_choice("adapt", {"all", "head", "slow"}));
+  } catch (const ConfigError& e) {
+    throw UsageError(std::string("--adapt: ") + e.what());
   }
-  const std::string adapt = args.get_choice("adapt", {"all", "head", "slow"});
-  const double slow = args.get_double("feature-lr-scale");
-  if (!(slow > 0 && slow <= 1)) throw UsageError("--feature-lr-scale must lie in (0, 1]");
-  c.adf.feature_lr_scale = c.mcf.feature_lr_scale = adapt == "all" ? 1.0 : adapt == "head" ? 0.0 : slow;
-  c.init = train::InitOptions{std::move(parent), args.has("keep-normalisation"), !args.has("no-align-electrodes")};
+  r.feature_lr_scale = args.get_double("feature-lr-scale");
+  r.keep_normalisation = args.has("keep-normalisation");
+  r.align_electrodes = !args.has("no-align-electrodes");
+  std::set<std::string> asked;
+  for (const auto& o : train::parent_fixed_options())
+    if (args.has(o)) asked.insert(o);
+  try {
+    train::adapt_from_parent(c, std::move(parent), r, asked, [](const std::string& o) { return "--" + o; }, what);
+  } catch (const ConfigError& e) {
+    throw UsageError(e.what());
+  }
 }
 
 void add_feature_threshold_options(Args& args) {

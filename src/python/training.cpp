@@ -7,12 +7,15 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
+#include <set>
 #include <thread>
 
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "json_convert.hpp"
 #include "midhmi/io/recording_file.hpp"
+#include "midhmi/train/parent_adaptation.hpp"
 #include "midhmi/train/statistics_adaptation.hpp"
 #include "midhmi/train/train_model.hpp"
 #include "options.hpp"
@@ -266,6 +269,49 @@ py::dict epoch_dict(const train::EpochReport& r) {
   return d;
 }
 
+// train()'s keyword arguments: the option table's, then init= and its
+// companions, which apply after every other option, against what the parent
+// fixes (train::adapt_from_parent, as `midhmi train --init`).
+void configure_training(TrainConfig& c, const py::kwargs& kw, const std::string& who) {
+  py::kwargs rest;
+  std::optional<std::string> init;
+  train::AdaptationRequest r;
+  std::vector<std::string> companions;
+  for (auto [key, value] : kw) {
+    const std::string name = py::str(key);
+    if (name == "init") {
+      if (!value.is_none()) init = std::string(py::str(value));
+      continue;
+    }
+    if (name == "adapt") r.tensors = train::adaptation_tensors(option_value<std::string>(value, name));
+    else if (name == "feature_lr_scale") r.feature_lr_scale = option_value<double>(value, name);
+    else if (name == "keep_normalisation") r.keep_normalisation = option_value<bool>(value, name);
+    else if (name == "no_align_electrodes") r.align_electrodes = !option_value<bool>(value, name);
+    else {
+      rest[key] = value;
+      continue;
+    }
+    companions.push_back(name);
+  }
+  apply_options(c, train_options(), rest, who);
+  if (!init) {
+    if (!companions.empty()) throw ConfigError(who + ": " + companions.front() + " adapts a parent model: give init=");
+    return;
+  }
+  std::set<std::string> asked;
+  for (auto [key, value] : rest) {
+    std::string name = py::str(key);
+    std::replace(name.begin(), name.end(), '_', '-');
+    asked.insert(name);
+  }
+  const auto python_name = [](const std::string& option) {
+    std::string s = option;
+    std::replace(s.begin(), s.end(), '-', '_');
+    return s;
+  };
+  train::adapt_from_parent(c, train::ParentModel::read(*init), r, asked, python_name, "init " + *init);
+}
+
 // ---------------------------------------------------------------- TrainingSet
 
 std::vector<const io::Recording*> pointers(const train::RecordingSet& s) {
@@ -438,15 +484,17 @@ void bind_training(py::module_& m) {
       "Recordings are paths or midhmi.Recording objects: train= (with validation= and test=, optional), or data= (split\n"
       "3:1:1 by session within each subject). progress(report) is called after every epoch with a dict (network, epoch,\n"
       "epochs, loss, metric, train_metric, val_metric, items_per_s, eta_s, best); notice(text) for what was skipped and why.\n"
-      "Ctrl-C stops at the end of the epoch (KeyboardInterrupt). The options are `midhmi train`'s (TRAIN_OPTIONS has the\n"
-      "defaults):\n" +
+      "Ctrl-C stops at the end of the epoch (KeyboardInterrupt). init=\"parent.safetensors\" adapts a trained model, as\n"
+      "`midhmi train --init` (with adapt=\"all\"|\"head\"|\"slow\", feature_lr_scale, keep_normalisation, no_align_electrodes;\n"
+      "an option that disagrees with what the parent fixes is refused). The options are `midhmi train`'s (TRAIN_OPTIONS has\n"
+      "the defaults):\n" +
       option_docs(train_options(), default_config());
   m.def(
       "train",
       [](py::handle train, py::handle validation, py::handle test, py::handle data, std::optional<std::function<void(py::dict)>> progress,
          std::optional<std::function<void(std::string)>> notice, const py::kwargs& kw) {
         TrainConfig c = default_config();
-        apply_options(c, train_options(), kw, "train");
+        configure_training(c, kw, "train");
         const train::TrainData d = train_data(train, validation, test, data, "train", !c.scratch_dir.empty());
         // The callbacks run on this thread, with the GIL taken back; a Python
         // exception in one (or Ctrl-C) ends the training with it.

@@ -149,3 +149,23 @@ def test_augmentation_and_normalisation_are_the_command_line_s(myo_sessions, tmp
         midhmi.train(train=s[:2], norm_percentiles=(50, 10))
     with pytest.raises(midhmi.ConfigError, match="augmentation: the gain's sd must lie in \\[0, 2\\]"):
         midhmi.train(train=s[:2], augment_gain=-1)
+
+
+def test_init_adapts_a_parent_as_the_command_line_does(myo_sessions, tmp_path):
+    s = myo_sessions
+    parent = tmp_path / "parent.safetensors"
+    run_cli("train", "--train", ",".join(s[:3]), "--out", parent, "--epochs", 1, "--force-epochs", 1, "--zupt-epochs", 1,
+            "--hidden", 16, "--lstm-hidden", 16, "--seed", 4, "--threads", 2, "--quiet")
+    run_cli("train", "--train", s[3], "--init", parent, "--adapt", "slow", "--feature-lr-scale", 0.2, "--epochs", 1,
+            "--force-epochs", 1, "--zupt-epochs", 1, "--seed", 5, "--threads", 2, "--quiet", "--out", tmp_path / "cli.safetensors")
+    m = midhmi.train(train=[s[3]], init=parent, adapt="slow", feature_lr_scale=0.2, epochs=1, force_epochs=1, zupt_epochs=1,
+                     seed=5, threads=2)
+    assert m.to_bytes() == (tmp_path / "cli.safetensors").read_bytes()
+    assert m.metadata["training"]["parent"]["file"] == "parent.safetensors"
+    # What the parent fixes is not silently replaced: named, as on the command line but in Python's spelling.
+    with pytest.raises(midhmi.ConfigError, match="^fe_blocks 1 conflicts with init .*parent.safetensors: the parent model has 2"):
+        midhmi.train(train=[s[3]], init=parent, fe_blocks=1)
+    with pytest.raises(midhmi.ConfigError, match="train: adapt adapts a parent model: give init="):
+        midhmi.train(train=[s[3]], adapt="head")
+    with pytest.raises(midhmi.ConfigError, match="unknown adaptation 'some'"):
+        midhmi.train(train=[s[3]], init=parent, adapt="some")
