@@ -110,3 +110,11 @@ def test_bad_input_is_an_error_naming_it(torch, myo_sessions, summary):
         RecordingStream(myo_sessions[:2], summary)
     with pytest.raises(ValueError, match="shuffle_buffer must be >= 0"):
         RecordingStream(myo_sessions[:4], summary, shuffle_buffer=-1)
+
+
+def test_a_streamed_job_needs_a_recording_for_every_reader(torch, myo_sessions):
+    from midhmi.torch.ddp import train_ddp
+    with pytest.raises(ValueError, match="1 training recordings for 1 processes x 2 workers"):
+        train_ddp(train=myo_sessions[:1], stream=True, workers=2, epochs=1, log=None)
+    with pytest.raises(ValueError, match="give train= and validation="):
+        train_ddp(data=myo_sessions, stream=True, epochs=1, log=None)

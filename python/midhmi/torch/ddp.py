@@ -244,6 +244,9 @@ class _Streamed:
             raise ValueError("midhmi.torch.ddp --stream: give train= (and validation=) as paths of recordings")
         self.world, self.workers, self.shuffle_buffer, self.seed = world, workers, shuffle_buffer, seed
         self.train, self.validation = [str(p) for p in train], [str(p) for p in validation or []]
+        if len(self.train) < world.size * max(1, workers):
+            raise ValueError("midhmi.torch.ddp --stream: %d training recordings for %d processes x %d workers: every reader "
+                             "takes whole recordings and needs at least one" % (len(self.train), world.size, max(1, workers)))
         self.reading = dict(options)
         self.reading.pop("validation_tail", None)  # a stream keeps every window
         self.summary = self._summary(self.train, sequence)
