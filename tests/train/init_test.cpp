@@ -8,6 +8,7 @@
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/sha256.hpp"
 #include "midhmi/decoder.hpp"
+#include "midhmi/train/parent_adaptation.hpp"
 #include "midhmi/train/train_model.hpp"
 #include "midhmi_test.hpp"
 #include "small_train_config.hpp"
@@ -53,6 +54,49 @@ std::map<std::string, std::vector<float>> tensors_of(const io::SafetensorsFile& 
   for (const auto& t : f.tensors())
     if (t.dtype == io::Dtype::F32) out[t.name] = f.values<float>(t.name);
   return out;
+}
+
+TEST_F(Init, AdaptingRefusesWhatDisagreesWithTheParentByTheCallersName) {
+  const auto spell = [](const std::string& o) { return "--" + o; };
+  const ParentModel parent = ParentModel::read(parent_path());
+  const TrainConfig fixed = inherit_from_parent(TrainConfig{}, parent);
+  TrainConfig c;
+  c.kernel = fixed.kernel + 2;
+  try {
+    adapt_from_parent(c, parent, {}, {"kernel"}, spell, "--init parent.safetensors");
+    FAIL() << "a kernel that differs from the parent's was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "--kernel " + std::to_string(fixed.kernel + 2) + " conflicts with --init parent.safetensors: the "
+              "parent model has " + std::to_string(fixed.kernel) + " (the architecture, preprocessing and window come from the parent)");
+  }
+  // Not asked for: nothing to refuse (the parent's value is the one trained), and the request's rates.
+  AdaptationRequest slow;
+  slow.tensors = AdaptationRequest::Tensors::slow;
+  slow.feature_lr_scale = 0.25;
+  slow.keep_normalisation = true;
+  adapt_from_parent(c, parent, slow, {}, spell, "p");
+  EXPECT_EQ(c.adf.feature_lr_scale, 0.25);
+  EXPECT_EQ(c.mcf.feature_lr_scale, 0.25);
+  ASSERT_TRUE(c.init.has_value());
+  EXPECT_TRUE(c.init->keep_normalisation);
+  EXPECT_TRUE(c.init->align_electrodes);
+  TrainConfig head;
+  adapt_from_parent(head, parent, {AdaptationRequest::Tensors::head}, {}, spell, "p");
+  EXPECT_EQ(head.adf.feature_lr_scale, 0.0);
+  // Percentiles asked for replace the parent's recorded method; otherwise it is the parent's.
+  TrainConfig q;
+  q.norm_low_quantile = 0.01;
+  q.norm_high_quantile = 0.99;
+  adapt_from_parent(q, parent, {}, {"norm-percentiles"}, spell, "p");
+  EXPECT_EQ(q.norm_low_quantile, 0.01);
+  TrainConfig r = q;
+  adapt_from_parent(r, parent, {}, {}, spell, "p");
+  EXPECT_EQ(r.norm_low_quantile, fixed.norm_low_quantile);
+  AdaptationRequest bad;
+  bad.feature_lr_scale = 0;
+  EXPECT_THROW(adapt_from_parent(r, parent, bad, {}, spell, "p"), ConfigError);
+  EXPECT_THROW(adaptation_tensors("most"), ConfigError);
+  EXPECT_EQ(adaptation_tensors("slow"), AdaptationRequest::Tensors::slow);
 }
 
 TEST_F(Init, TheArchitectureAndWindowAreTheParents) {
