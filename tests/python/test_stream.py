@@ -110,6 +110,9 @@ def test_bad_input_is_an_error_naming_it(torch, myo_sessions, summary):
         RecordingStream(myo_sessions[:2], summary)
     with pytest.raises(ValueError, match="shuffle_buffer must be >= 0"):
         RecordingStream(myo_sessions[:4], summary, shuffle_buffer=-1)
+    # Options that cut other windows than the summary counted.
+    with pytest.raises(ValueError, match="give summarise\\(\\) and the stream the same options"):
+        next(iter(RecordingStream(myo_sessions[:4], summary, window=0.2, step=0.1)))
 
 
 def test_a_streamed_job_needs_a_recording_for_every_reader(torch, myo_sessions):

@@ -167,6 +167,9 @@ class RecordingStream(IterableDataset):
     def _read(self, i):
         s = _training_set(self.recordings[i], self.options)
         w = s.windows("train")
+        if len(w["gesture"]) != self.summary["windows"][i]:
+            raise ValueError("RecordingStream: %s gives %d windows, its summary %d: give summarise() and the stream the same options"
+                             % (self.recordings[i], len(w["gesture"]), self.summary["windows"][i]))
         recording = torch.tensor(i)
         if self.gesture is None:
             for k in range(len(w["gesture"])):
