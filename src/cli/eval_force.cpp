@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -12,7 +11,6 @@
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "training_data.hpp"
-#include "midhmi/core/statistics.hpp"
 #include "midhmi/eval/force_evaluation.hpp"
 
 namespace midhmi::cli {
@@ -55,39 +53,14 @@ int run_eval_force(int argc, char** argv) {
     std::fprintf(stderr, "midhmi eval-force: %s squeeze %d: R2 MCF-Net %.3f, ridge %.3f\n", f.recording.c_str(), f.squeeze,
                  f.r2_net, f.r2_ridge);
   });
-  if (folds.empty()) throw InputError(args.get("data") + ": no fold to score by protocol " + args.get("protocol") +
-                                      (s.protocol == eval::ForceProtocol::across ? " (no person with two recordings)" : ""));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::map<std::string, std::vector<const eval::ForceFold*>> by;
-  std::vector<std::string> order;
-  for (const auto& f : folds) {
-    if (!by.count(f.recording)) order.push_back(f.recording);
-    by[f.recording].push_back(&f);
+  eval::ForceSummary summary;
+  try {
+    summary = eval::summarise_force(s.protocol, folds);
+  } catch (const InputError& e) {
+    throw InputError(args.get("data") + ": " + e.what());
   }
-  auto med = [](std::vector<double> v) { return median(v); };
-  std::cout << "Protocol " << eval::protocol_name(s.protocol) << ".\n\n| recording | folds | R2 MCF-Net (median) | R2 ridge (median) | RMSE MCF-Net (median) | RMSE ridge (median) | unit |\n"
-               "|---|---:|---:|---:|---:|---:|---|\n";
-  std::vector<double> all_net, all_ridge;
-  for (const auto& name : order) {
-    std::vector<double> rn, rr, en, er;
-    for (const auto* f : by[name]) {
-      rn.push_back(f->r2_net);
-      rr.push_back(f->r2_ridge);
-      en.push_back(f->rmse_net);
-      er.push_back(f->rmse_ridge);
-      all_net.push_back(f->r2_net);
-      all_ridge.push_back(f->r2_ridge);
-    }
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "| %s | %zu | %.3f | %.3f | %.2f | %.2f | %s |\n", name.c_str(), rn.size(), med(rn), med(rr),
-                  med(en), med(er), by[name].front()->unit.c_str());
-    std::cout << buf;
-  }
-  long net_wins = 0;
-  for (std::size_t i = 0; i < all_net.size(); ++i) net_wins += all_net[i] > all_ridge[i];
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "| **all folds** | %zu | **%.3f** | **%.3f** | | | |\n", all_net.size(), med(all_net), med(all_ridge));
-  std::cout << buf << "\nMCF-Net's R2 above ridge's in " << net_wins << " of " << all_net.size() << " folds.\n";
+  std::cout << summary.markdown();
   if (args.has("per-fold")) {
     std::cout << "\n";
     for (const auto& f : folds)
@@ -95,16 +68,8 @@ int run_eval_force(int argc, char** argv) {
                 << "," << f.rmse_ridge << "," << f.unit << "\n";
   }
   if (auto path = args.get_optional("json")) {
-    nlohmann::json per_fold = nlohmann::json::array();
-    for (const auto& f : folds)
-      per_fold.push_back({{"recording", f.recording}, {"squeeze", f.squeeze}, {"windows", f.windows}, {"unit", f.unit},
-                          {"r2", {{"mcf", f.r2_net}, {"ridge", f.r2_ridge}}}, {"rmse", {{"mcf", f.rmse_net}, {"ridge", f.rmse_ridge}}}});
-    const nlohmann::json j = {{"protocol", std::string(eval::protocol_name(s.protocol))},
-                              {"folds", folds.size()},
-                              {"median_r2", {{"mcf", med(all_net)}, {"ridge", med(all_ridge)}}},
-                              {"mcf_above_ridge", net_wins},
-                              {"per_fold", per_fold},
-                              {"seconds", seconds}};
+    nlohmann::json j = summary.to_json();
+    j["seconds"] = seconds;
     OutputFile f(*path);
     f.stream() << j.dump(1) << "\n";
     f.commit();

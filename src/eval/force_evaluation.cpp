@@ -1,10 +1,13 @@
 #include "midhmi/eval/force_evaluation.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "midhmi/core/error.hpp"
 #include "midhmi/core/natural_order.hpp"
+#include "midhmi/core/statistics.hpp"
 #include "midhmi/io/csv.hpp"
 #include "midhmi/io/csv_import.hpp"
 #include "midhmi/signal/classifiers/ridge_regression.hpp"
@@ -272,6 +275,66 @@ std::vector<ForceFold> run_force_evaluation(const std::vector<GripRecording>& re
     out.push_back(f);
   }
   return out;
+}
+
+ForceSummary summarise_force(ForceProtocol protocol, std::vector<ForceFold> folds) {
+  if (folds.empty())
+    throw InputError("no fold to score by protocol " + std::string(protocol_name(protocol)) +
+                     (protocol == ForceProtocol::across ? " (no person with two recordings)" : ""));
+  ForceSummary out;
+  out.protocol = protocol;
+  out.folds = folds.size();
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<const ForceFold*>> by;
+  std::vector<double> net, ridge;
+  for (const auto& f : folds) {
+    if (!by.count(f.recording)) order.push_back(f.recording);
+    by[f.recording].push_back(&f);
+    net.push_back(f.r2_net);
+    ridge.push_back(f.r2_ridge);
+    out.net_above_ridge += f.r2_net > f.r2_ridge;
+  }
+  for (const auto& name : order) {
+    std::vector<double> rn, rr, en, er;
+    for (const auto* f : by[name]) {
+      rn.push_back(f->r2_net);
+      rr.push_back(f->r2_ridge);
+      en.push_back(f->rmse_net);
+      er.push_back(f->rmse_ridge);
+    }
+    out.recordings.push_back({name, by[name].front()->unit, rn.size(), median(rn), median(rr), median(en), median(er)});
+  }
+  out.r2_net = median(net);
+  out.r2_ridge = median(ridge);
+  out.per_fold = std::move(folds);
+  return out;
+}
+
+std::string ForceSummary::markdown() const {
+  std::string md = "Protocol " + std::string(protocol_name(protocol)) +
+                   ".\n\n| recording | folds | R2 MCF-Net (median) | R2 ridge (median) | RMSE MCF-Net (median) | RMSE ridge (median) | unit |\n"
+                   "|---|---:|---:|---:|---:|---:|---|\n";
+  char buf[512];
+  for (const auto& r : recordings) {
+    std::snprintf(buf, sizeof buf, "| %s | %zu | %.3f | %.3f | %.2f | %.2f | %s |\n", r.recording.c_str(), r.folds, r.r2_net, r.r2_ridge,
+                  r.rmse_net, r.rmse_ridge, r.unit.c_str());
+    md += buf;
+  }
+  std::snprintf(buf, sizeof buf, "| **all folds** | %zu | **%.3f** | **%.3f** | | | |\n\nMCF-Net's R2 above ridge's in %zu of %zu folds.\n",
+                folds, r2_net, r2_ridge, net_above_ridge, folds);
+  return md + buf;
+}
+
+nlohmann::json ForceSummary::to_json() const {
+  nlohmann::json fold_list = nlohmann::json::array();
+  for (const auto& f : per_fold)
+    fold_list.push_back({{"recording", f.recording}, {"squeeze", f.squeeze}, {"windows", f.windows}, {"unit", f.unit},
+                         {"r2", {{"mcf", f.r2_net}, {"ridge", f.r2_ridge}}}, {"rmse", {{"mcf", f.rmse_net}, {"ridge", f.rmse_ridge}}}});
+  return {{"protocol", std::string(protocol_name(protocol))},
+          {"folds", folds},
+          {"median_r2", {{"mcf", r2_net}, {"ridge", r2_ridge}}},
+          {"mcf_above_ridge", net_above_ridge},
+          {"per_fold", fold_list}};
 }
 
 }  // namespace midhmi::eval

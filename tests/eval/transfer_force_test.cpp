@@ -102,6 +102,29 @@ TEST(Force, AcrossRecordingsPairsThoseOfOnePerson) {
   EXPECT_THROW(protocol_from_name("rest"), ConfigError);
 }
 
+TEST(Force, TheSummaryIsTheMediansPerRecordingAndOverAll) {
+  std::vector<ForceFold> folds = {{"a.csv", "N", 1, 10, 0.9, 1.0, 0.5, 2.0},
+                                  {"a.csv", "N", 2, 10, 0.7, 3.0, 0.8, 1.0},
+                                  {"b.csv", "ADC", 1, 10, 0.2, 9.0, 0.1, 8.0}};
+  const ForceSummary s = summarise_force(ForceProtocol::with_rest, folds);
+  ASSERT_EQ(s.recordings.size(), 2u);
+  EXPECT_EQ(s.recordings[0].recording, "a.csv");
+  EXPECT_EQ(s.recordings[0].folds, 2u);
+  EXPECT_DOUBLE_EQ(s.recordings[0].r2_net, 0.8);  // the median of 0.9 and 0.7
+  EXPECT_DOUBLE_EQ(s.recordings[0].rmse_ridge, 1.5);
+  EXPECT_EQ(s.folds, 3u);
+  EXPECT_DOUBLE_EQ(s.r2_net, 0.7);
+  EXPECT_DOUBLE_EQ(s.r2_ridge, 0.5);
+  EXPECT_EQ(s.net_above_ridge, 2u);
+  const auto j = s.to_json();
+  EXPECT_EQ(j.at("protocol"), "with-rest");
+  EXPECT_EQ(j.at("folds"), 3);
+  EXPECT_DOUBLE_EQ(j.at("median_r2").at("mcf").get<double>(), 0.7);
+  EXPECT_EQ(j.at("per_fold").size(), 3u);
+  EXPECT_NE(s.markdown().find("| **all folds** | 3 | **0.700** | **0.500** |"), std::string::npos) << s.markdown();
+  EXPECT_THROW(summarise_force(ForceProtocol::across, {}), InputError);
+}
+
 TEST(Force, SqueezesAreTheMergedRunsAboveTheThreshold) {
   io::ForceStream f;
   f.rate_hz = 10;

@@ -16,6 +16,7 @@
 //                out whole, trained on the person's others whole.
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -89,6 +90,29 @@ std::vector<ForceFoldPlan> plan_force_folds(const std::vector<GripRecording>& re
 /// The person a recording of the data set is from, as its name says:
 /// "recording_v11_2.csv" and "recording_v11.csv" are "v11".
 std::string person_of(const std::string& recording_name);
+
+/// The folds summarised: per recording (in fold order) and over all.
+struct ForceSummary {
+  struct Row {
+    std::string recording, unit;
+    std::size_t folds = 0;
+    double r2_net = 0, r2_ridge = 0, rmse_net = 0, rmse_ridge = 0;  ///< medians over the folds
+  };
+  ForceProtocol protocol = ForceProtocol::with_rest;
+  std::vector<Row> recordings;
+  std::size_t folds = 0;
+  double r2_net = 0, r2_ridge = 0;  ///< medians over every fold
+  std::size_t net_above_ridge = 0;  ///< folds where MCF-Net's R2 is the higher
+  std::vector<ForceFold> per_fold;
+
+  /// The table `midhmi eval-force` prints (Markdown).
+  std::string markdown() const;
+  /// {"protocol", "folds", "median_r2": {"mcf", "ridge"}, "mcf_above_ridge", "per_fold": [...]}.
+  nlohmann::json to_json() const;
+};
+
+/// InputError naming the protocol for no fold.
+ForceSummary summarise_force(ForceProtocol protocol, std::vector<ForceFold> folds);
 
 std::vector<ForceFold> run_force_evaluation(const std::vector<GripRecording>& recordings, const ForceSetup& setup,
                                             const std::function<void(const ForceFold&)>& progress = {});
