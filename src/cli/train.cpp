@@ -18,6 +18,7 @@
 #include "trial_selection.hpp"
 #include "midhmi/core/error.hpp"
 #include "midhmi/io/recording_file.hpp"
+#include "midhmi/train/session_rows.hpp"
 #include "midhmi/train/train_model.hpp"
 
 namespace midhmi::cli {
@@ -126,6 +127,21 @@ int run_train(int argc, char** argv) {
   }
 
   train::TrainData data;
+  if (!args.has("scratch")) {
+    // More data than memory comfortably holds: the same model through a scratch file.
+    std::uintmax_t bytes = 0;
+    for (const char* o : {"data", "train", "val", "test"})
+      if (args.has(o))
+        for (const auto& f : expand_inputs(args.get_list(o), {".h5", ".hdf5"}, ".h5 recordings", std::string("--") + o))
+          bytes += std::filesystem::file_size(f);
+    if (train::scratch_advised(bytes, train::physical_memory_bytes())) {
+      c.scratch_dir = std::filesystem::temp_directory_path();
+      char gb[32];
+      std::snprintf(gb, sizeof gb, "%.1f", double(bytes) / 1e9);
+      notice(std::string(gb) + " GB of recordings: training through a scratch file in " +
+             c.scratch_dir.string() + " (the same model; --scratch DIR to choose the place, --scratch off to hold them in memory)");
+    }
+  }
   // With a scratch file the recordings' sEMG stays on disk until the dataset reads each in turn.
   const bool lazy = !c.scratch_dir.empty();
   if (args.has("data")) {

@@ -95,8 +95,10 @@ void add_training_options(Args& args) {
       .flag("no-baselines", "skip LDA and the random forest on the same windows")
       .option("baseline-windows", "N", "fit LDA and the random forest on at most N training windows, spread evenly "
               "(0: all)", std::to_string(train::kBaselineWindowsBesideTraining))
-      .option("scratch", "DIR", "keep the aligned training data in an unlinked scratch file in DIR, read back a window at "
-              "a time, instead of in memory (the same model, byte for byte; for data larger than memory)")
+      .option("scratch", "DIR|off", "keep the aligned training data in an unlinked scratch file in DIR, read back a window at "
+              "a time, instead of in memory (the same model, byte for byte). Default (midhmi train): in memory, or a scratch "
+              "file in the system's temporary directory when three times the recordings' bytes exceed half of this machine's "
+              "memory; off: in memory always")
       .option("seed", "N", "seed of initialisation and shuffling", "1")
       .option("threads", "N", "worker threads (the same seed and thread count give the same file bit for bit)",
               std::to_string(hw));
@@ -134,7 +136,7 @@ train::TrainConfig training_config(const Args& args) {
   c.norm_low_quantile = norm.first;
   c.norm_high_quantile = norm.second;
   c.per_recording_range = args.has("normalise-per-recording");
-  if (auto dir = args.get_optional("scratch")) {
+  if (auto dir = args.get_optional("scratch"); dir && *dir != "off") {
     if (!std::filesystem::is_directory(*dir)) throw UsageError("--scratch " + *dir + ": not a directory");
     c.scratch_dir = *dir;
   }

@@ -30,6 +30,11 @@ int open_unlinked(const std::filesystem::path& dir) {
 
 }  // namespace
 
+std::uintmax_t physical_memory_bytes() noexcept {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? std::uintmax_t(pages) * std::uintmax_t(page) : 0;
+}
+
 ScratchFile::ScratchFile(const std::filesystem::path& dir) : dir_(dir), fd_(open_unlinked(dir)) {
   if (fd_ < 0) throw Error(system_error("cannot create a scratch file for the training data in " + dir.string()));
 }

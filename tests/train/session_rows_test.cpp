@@ -145,3 +145,19 @@ TEST(SessionRows, ADatasetWithAScratchFileGivesTheBatchesOfMemory) {
 
 }  // namespace
 }  // namespace midhmi::train
+
+namespace midhmi::train {
+namespace {
+
+TEST(ScratchAdvised, WhenThreeTimesTheRecordingsExceedHalfTheMemory) {
+  constexpr std::uintmax_t GB = 1000000000;
+  EXPECT_TRUE(scratch_advised(7200 * GB / 1000, 23 * GB));   // sixty people's 7.2 GB on 23 GB: 18.4 GB in memory
+  EXPECT_FALSE(scratch_advised(1450 * GB / 1000, 23 * GB));  // ten people's 1.45 GB: 3 GB in memory
+  EXPECT_FALSE(scratch_advised(4 * GB, 24 * GB));            // exactly a sixth: still in memory
+  EXPECT_TRUE(scratch_advised(4 * GB + 1, 24 * GB));
+  EXPECT_FALSE(scratch_advised(100 * GB, 0));                // memory unknown: as asked (in memory)
+  EXPECT_GT(physical_memory_bytes(), 0u);
+}
+
+}  // namespace
+}  // namespace midhmi::train

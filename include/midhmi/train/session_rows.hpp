@@ -71,6 +71,19 @@ class ScratchFile {
   std::uint64_t end_ = 0;
 };
 
+/// Whether training on recordings of `recording_bytes` in their files
+/// should go through a scratch file (`midhmi train` without --scratch): in
+/// memory training holds two to three times the files' bytes (the
+/// recordings, their aligned copies, the windows; 18.4 GB for the 7.2 GB of
+/// sixty people, docs/training.md), so spill when three times the files
+/// exceed half of `memory_bytes` (0: unknown, never).
+inline bool scratch_advised(std::uintmax_t recording_bytes, std::uintmax_t memory_bytes) noexcept {
+  return memory_bytes > 0 && recording_bytes > memory_bytes / 6;
+}
+
+/// This machine's physical memory, bytes (0 when the system does not say).
+std::uintmax_t physical_memory_bytes() noexcept;
+
 /// A session's rows in a scratch file.
 struct SpilledRows {
   std::shared_ptr<ScratchFile> file;
