@@ -16,6 +16,7 @@
 #include "json_convert.hpp"
 #include "midhmi/io/recording_file.hpp"
 #include "midhmi/train/parent_adaptation.hpp"
+#include "midhmi/train/session_rows.hpp"
 #include "midhmi/train/statistics_adaptation.hpp"
 #include "midhmi/train/train_model.hpp"
 #include "options.hpp"
@@ -213,6 +214,19 @@ TrainConfig default_config() {
 // Recordings given as paths (read here, named by their path) or
 // midhmi.Recording objects. With `leave_samples`, a recording read from a
 // path keeps only what is small; its file is read again when needed.
+// The bytes of the recordings given as paths (those given as objects are in memory already).
+std::uintmax_t file_bytes(py::handle items) {
+  std::uintmax_t bytes = 0;
+  if (items.is_none() || py::isinstance<py::str>(items) || path_of(items)) return bytes;
+  for (py::handle item : items)
+    if (auto path = path_of(item)) {
+      std::error_code ec;
+      const auto n = std::filesystem::file_size(*path, ec);
+      if (!ec) bytes += n;
+    }
+  return bytes;
+}
+
 train::RecordingSet recording_set(py::handle items, const std::string& what, bool leave_samples = false) {
   train::RecordingSet s;
   if (items.is_none()) return s;
@@ -495,6 +509,16 @@ void bind_training(py::module_& m) {
          std::optional<std::function<void(std::string)>> notice, const py::kwargs& kw) {
         TrainConfig c = default_config();
         configure_training(c, kw, "train");
+        if (!kw.contains("scratch")) {
+          // As `midhmi train`: more data than memory comfortably holds goes through a scratch file.
+          const std::uintmax_t bytes = file_bytes(train) + file_bytes(validation) + file_bytes(test) + file_bytes(data);
+          if (train::scratch_advised(bytes, train::physical_memory_bytes())) {
+            c.scratch_dir = std::filesystem::temp_directory_path();
+            if (notice)
+              (*notice)(std::to_string(bytes / 1000000) + " MB of recordings: training through a scratch file in " +
+                        c.scratch_dir.string() + " (the same model; scratch= to choose the place)");
+          }
+        }
         const train::TrainData d = train_data(train, validation, test, data, "train", !c.scratch_dir.empty());
         // The callbacks run on this thread, with the GIL taken back; a Python
         // exception in one (or Ctrl-C) ends the training with it.
