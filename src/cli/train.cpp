@@ -134,8 +134,8 @@ int run_train(int argc, char** argv) {
       if (args.has(o))
         for (const auto& f : expand_inputs(args.get_list(o), {".h5", ".hdf5"}, ".h5 recordings", std::string("--") + o))
           bytes += std::filesystem::file_size(f);
-    if (train::scratch_advised(bytes, train::physical_memory_bytes())) {
-      c.scratch_dir = std::filesystem::temp_directory_path();
+    if (const auto dir = train::automatic_scratch_dir(bytes)) {
+      c.scratch_dir = *dir;
       char gb[32];
       std::snprintf(gb, sizeof gb, "%.1f", double(bytes) / 1e9);
       notice(std::string(gb) + " GB of recordings: training through a scratch file in " +

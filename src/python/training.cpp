@@ -512,8 +512,8 @@ void bind_training(py::module_& m) {
         if (!kw.contains("scratch")) {
           // As `midhmi train`: more data than memory comfortably holds goes through a scratch file.
           const std::uintmax_t bytes = file_bytes(train) + file_bytes(validation) + file_bytes(test) + file_bytes(data);
-          if (train::scratch_advised(bytes, train::physical_memory_bytes())) {
-            c.scratch_dir = std::filesystem::temp_directory_path();
+          if (const auto dir = train::automatic_scratch_dir(bytes)) {
+            c.scratch_dir = *dir;
             if (notice)
               (*notice)(std::to_string(bytes / 1000000) + " MB of recordings: training through a scratch file in " +
                         c.scratch_dir.string() + " (the same model; scratch= to choose the place)");

@@ -35,6 +35,11 @@ std::uintmax_t physical_memory_bytes() noexcept {
   return pages > 0 && page > 0 ? std::uintmax_t(pages) * std::uintmax_t(page) : 0;
 }
 
+std::optional<std::filesystem::path> automatic_scratch_dir(std::uintmax_t recording_bytes) {
+  if (!scratch_advised(recording_bytes, physical_memory_bytes())) return std::nullopt;
+  return std::filesystem::temp_directory_path();
+}
+
 ScratchFile::ScratchFile(const std::filesystem::path& dir) : dir_(dir), fd_(open_unlinked(dir)) {
   if (fd_ < 0) throw Error(system_error("cannot create a scratch file for the training data in " + dir.string()));
 }

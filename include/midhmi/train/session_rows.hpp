@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <memory>
 #include <string>
 
@@ -83,6 +84,11 @@ inline bool scratch_advised(std::uintmax_t recording_bytes, std::uintmax_t memor
 
 /// This machine's physical memory, bytes (0 when the system does not say).
 std::uintmax_t physical_memory_bytes() noexcept;
+
+/// Where training on recordings of `recording_bytes` goes when its caller
+/// chose no scratch directory: the system's temporary directory when
+/// scratch_advised() on this machine, otherwise nowhere (in memory).
+std::optional<std::filesystem::path> automatic_scratch_dir(std::uintmax_t recording_bytes);
 
 /// A session's rows in a scratch file.
 struct SpilledRows {

@@ -42,8 +42,9 @@ Eigen::VectorXd Standardiser::transform(const Eigen::VectorXd& x) const {
 }
 
 Eigen::MatrixXd Standardiser::transform_rows(const Eigen::MatrixXd& X) const {
-  check_dimension(X.cols());
-  return ((X.rowwise() - mean_.transpose()).array().rowwise() / scale_.transpose().array()).matrix();
+  Eigen::MatrixXd z = X;
+  transform_rows_in_place(z);
+  return z;
 }
 
 void Standardiser::transform_rows_in_place(Eigen::MatrixXd& X) const {
